@@ -1,0 +1,156 @@
+//! Each subcommand: load, call the libraries, print.
+
+use crate::args::{Cli, Command, MethodArg, PatchArgs, Pots, RunArgs};
+use crate::{charts, output, Exit};
+use anyhow::Context;
+use patchboard_engine::components::KINDS;
+use patchboard_engine::{BuildOptions, Machine, Method, PotMode, Run, RunConfig};
+use patchboard_patch::Patch;
+
+pub fn dispatch(cli: Cli) -> anyhow::Result<u8> {
+    match cli.command {
+        Command::Run(a) => run(&a),
+        Command::Check(a) => check(&a),
+        Command::Kinds => {
+            for k in KINDS {
+                println!("{:<12} {}", k.name, k.summary);
+            }
+            Ok(0)
+        }
+    }
+}
+
+/// The patch with its mods and `--set` overrides applied; diagnostics printed on failure.
+pub fn load_patch(a: &PatchArgs) -> anyhow::Result<Patch> {
+    let mut patch = Patch::load(&a.patch).map_err(|d| {
+        eprintln!("{d}");
+        Exit(2)
+    })?;
+    for m in &a.mods {
+        patch.apply_mod(m).map_err(|d| {
+            eprintln!("{d}");
+            Exit(2)
+        })?;
+    }
+    let mut bad = false;
+    for s in &a.sets {
+        let result = match s.split_once('=') {
+            Some((name, value)) => patch.set(name.trim(), value.trim()),
+            None => Err(format!("`--set {s}` must read NAME=VALUE")),
+        };
+        if let Err(m) = result {
+            eprintln!("error: --set {s}: {m}");
+            bad = true;
+        }
+    }
+    if bad {
+        return Err(Exit(2).into());
+    }
+    Ok(patch)
+}
+
+pub fn build_machine(patch: &Patch, a: &PatchArgs) -> anyhow::Result<Machine> {
+    let pots = match a.pots {
+        Pots::Settings => PotMode::Settings,
+        Pots::Computed => PotMode::Computed,
+    };
+    Machine::build(patch, &BuildOptions { pots }).map_err(|d| {
+        eprintln!("{d}");
+        Exit(2).into()
+    })
+}
+
+fn describe(patch: &Patch) -> String {
+    let mut s = patch.title.clone().unwrap_or_else(|| patch.name.clone());
+    if !patch.mods.is_empty() {
+        s.push_str(&format!(" + {}", patch.mods.join(" + ")));
+    }
+    s
+}
+
+fn check(a: &PatchArgs) -> anyhow::Result<u8> {
+    let patch = load_patch(a)?;
+    let machine = build_machine(&patch, a)?;
+    println!("{}: {} components, {} integrators — ok", describe(&patch), machine.component_count(), machine.program().state_count());
+    println!("evaluation order (integrators are states, updated last):");
+    for (i, (id, kind)) in machine.order().enumerate() {
+        println!("{:>4}  {id:<14} {kind}", i + 1);
+    }
+    Ok(0)
+}
+
+fn run(a: &RunArgs) -> anyhow::Result<u8> {
+    let patch = load_patch(&a.patch)?;
+    let machine = build_machine(&patch, &a.patch)?;
+    let d = &patch.run;
+    let method = match a.method {
+        Some(MethodArg::Rk4) => Method::Rk4,
+        Some(MethodArg::Dopri) => Method::Dopri,
+        None => match d.method.as_deref() {
+            Some(m) => m.parse().map_err(|e: String| anyhow::anyhow!("{}: run.method: {e}", patch.file.display()))?,
+            None => Method::Rk4,
+        },
+    };
+    let defaults = RunConfig::default();
+    let cfg = RunConfig {
+        t_end: a.t_end.or(d.t_end).unwrap_or(defaults.t_end),
+        dt: a.dt.or(d.dt).unwrap_or(defaults.dt),
+        sample: a.sample.or(d.sample).unwrap_or(defaults.sample),
+        method,
+        halt_on_overload: a.halt_on_overload,
+        ..defaults
+    };
+    let result = machine.run(&cfg).context("the run failed")?;
+    summary(&patch, &machine, &cfg, &result);
+    if let Some(path) = &a.csv {
+        output::write_atomic(path, |w| result.recording.write_csv(w))?;
+        println!("wrote {} ({} samples)", path.display(), result.recording.t.len());
+    }
+    if let Some(path) = &a.plot {
+        let chart = charts::recording_chart(&result.recording, &describe(&patch), a.layout);
+        chart.write_png(path, 1400, if a.layout == crate::args::Layout::Strips { 260 * result.recording.pens.len().max(1) as u32 } else { 700 })?;
+        println!("wrote {}", path.display());
+    }
+    Ok(if result.halted && !result.overloads.is_empty() && a.halt_on_overload { 3 } else { 0 })
+}
+
+fn summary(patch: &Patch, machine: &Machine, cfg: &RunConfig, r: &Run) {
+    println!("{}", describe(patch));
+    println!(
+        "  {} components, {} integrators; {} of problem time by {} ({}), {} steps{}",
+        machine.component_count(),
+        machine.program().state_count(),
+        format_args!("{:.3} s", r.simulated),
+        cfg.method,
+        match cfg.method {
+            Method::Rk4 => format!("dt = {} ms", cfg.dt * 1e3),
+            Method::Dopri => format!("rtol = {:e}", cfg.rtol),
+        },
+        r.steps,
+        match cfg.method {
+            Method::Dopri => format!(", {} rejected, {} events located", r.rejected, r.events),
+            Method::Rk4 => String::new(),
+        }
+    );
+    let rec = &r.recording;
+    for i in 0..rec.pens.len() {
+        let p = &rec.pens[i];
+        let v = rec.physical(i);
+        let (lo, hi) = v.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| (a.min(x), b.max(x)));
+        println!("  pen {:<10} {:>12.4} … {:<12.4} {:<8} final {:.4}", p.id, lo, hi, p.unit, v.last().copied().unwrap_or(f64::NAN));
+    }
+    if r.overloads.is_empty() {
+        println!("  overloads: none");
+    } else {
+        for o in &r.overloads {
+            println!("  {o}");
+        }
+    }
+    if r.halted {
+        if r.overloads.is_empty() || !cfg.halt_on_overload {
+            println!("  halted at t = {:.4} s: the solution diverged", r.simulated);
+        } else {
+            println!("  halted at t = {:.4} s on overload", r.simulated);
+        }
+    }
+}

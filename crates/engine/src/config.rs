@@ -1,0 +1,99 @@
+//! Run settings, validated before the run starts.
+
+use std::fmt;
+
+/// The integration method.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Method {
+    /// Classical fourth-order Runge–Kutta, fixed step `dt`; comparators decide at every stage.
+    #[default]
+    Rk4,
+    /// Dormand–Prince 5(4), adaptive, with comparator flips and stop contacts located.
+    Dopri,
+}
+
+impl std::str::FromStr for Method {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s {
+            "rk4" => Ok(Method::Rk4),
+            "dopri" | "dopri5" => Ok(Method::Dopri),
+            _ => Err(format!("unknown method `{s}`: use `rk4` or `dopri`")),
+        }
+    }
+}
+
+impl fmt::Display for Method {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            Method::Rk4 => "rk4",
+            Method::Dopri => "dopri",
+        })
+    }
+}
+
+/// How long, how finely, and how a run is stepped. Times are problem time, s.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RunConfig {
+    pub t_end: f64,
+    /// Fixed step (RK4) or first step (adaptive).
+    pub dt: f64,
+    /// Recorder sample interval.
+    pub sample: f64,
+    pub method: Method,
+    /// Relative and absolute tolerances of the adaptive method.
+    pub rtol: f64,
+    pub atol: f64,
+    /// Stop at the first overload, as `--halt-on-overload`.
+    pub halt_on_overload: bool,
+    /// A run that needs more steps than this stops with an error (chattering, a stiff patch).
+    pub max_steps: usize,
+}
+
+impl Default for RunConfig {
+    fn default() -> Self {
+        RunConfig {
+            t_end: 10.0,
+            dt: 1e-3,
+            sample: 0.01,
+            method: Method::Rk4,
+            rtol: 1e-8,
+            atol: 1e-10,
+            halt_on_overload: false,
+            max_steps: 50_000_000,
+        }
+    }
+}
+
+/// Why a run could not be made.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum RunError {
+    #[error("bad run setting: {0}")]
+    Config(String),
+    #[error("the adaptive step fell below {h:e} s at t = {t:.6} s: the patch is stiff or chatters there")]
+    StepTooSmall { t: f64, h: f64 },
+    #[error("the run took more than {steps} steps by t = {t:.6} s: raise max_steps or the step size")]
+    TooManySteps { t: f64, steps: usize },
+}
+
+impl RunConfig {
+    pub fn validate(&self) -> Result<(), RunError> {
+        let bad = |m: String| Err(RunError::Config(m));
+        if !(self.t_end > 0.0 && self.t_end.is_finite()) {
+            return bad(format!("t_end must be a positive time, not {}", self.t_end));
+        }
+        if !(self.dt > 0.0 && self.dt <= self.t_end) {
+            return bad(format!("dt must be in (0, t_end], not {}", self.dt));
+        }
+        if !(self.sample > 0.0 && self.sample <= self.t_end) {
+            return bad(format!("the sample interval must be in (0, t_end], not {}", self.sample));
+        }
+        if self.t_end / self.sample > 1e7 {
+            return bad(format!("{} samples are too many: raise the sample interval", self.t_end / self.sample));
+        }
+        if !(self.rtol > 0.0 && self.atol > 0.0) {
+            return bad("the tolerances must be positive".into());
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,38 @@
+//! The analog machine of patchboard.
+//!
+//! A [`Machine`] is a patch validated and compiled into a flat [`Program`]: one signal per
+//! component, the algebraic blocks in topological order, the integrators as states. Running
+//! it steps the program with RK4 or with Dormand–Prince (comparator flips and integrator stop
+//! contacts located), records the patch's pens and lights an [`Overload`] lamp for any
+//! amplifier beyond ±1 machine unit. Machine semantics follow the CI-5000 / EAI machines:
+//! summers and integrators invert, pots attenuate, ±1 is the reference.
+//!
+//! ```
+//! use patchboard_engine::{BuildOptions, Machine, RunConfig};
+//! use patchboard_patch::Patch;
+//! # let dir = std::env::temp_dir().join("patchboard-doc-lib");
+//! # std::fs::create_dir_all(&dir).unwrap();
+//! let path = dir.join("decay.yaml");
+//! std::fs::write(&path, "components:\n  x: {kind: integrator, inputs: [x], ic: -1}\npens:\n  - {id: x, signal: x}\n").unwrap();
+//! let machine = Machine::build(&Patch::load(&path).unwrap(), &BuildOptions::default()).unwrap();
+//! let run = machine.run(&RunConfig { t_end: 1.0, ..RunConfig::default() }).unwrap();
+//! let x = run.recording.column("x").unwrap();
+//! assert!((x.last().unwrap() - (-1.0f64).exp()).abs() < 1e-9); // ẋ = −x, x(0) = 1
+//! ```
+
+pub mod build;
+pub mod components;
+pub mod config;
+pub mod machine;
+pub mod overload;
+pub mod program;
+pub mod recorder;
+mod run;
+mod solver;
+
+pub use build::{Input, PotMode};
+pub use config::{Method, RunConfig, RunError};
+pub use machine::{BuildOptions, Machine};
+pub use overload::Overload;
+pub use program::{Modes, Program};
+pub use recorder::{Recording, Run};

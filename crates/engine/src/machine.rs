@@ -1,0 +1,222 @@
+//! From a patch to a runnable machine: build every component, resolve every wire, order the
+//! algebraic blocks with petgraph, refuse loops that no integrator breaks.
+
+use crate::build::{Ctx, Input, PotMode};
+use crate::components::{Block, Term, KINDS};
+use crate::program::{Hold, Program};
+use patchboard_patch::{closest, Diagnostic, Diagnostics, Patch, Pen};
+use petgraph::algo::{tarjan_scc, toposort};
+use petgraph::graph::{DiGraph, NodeIndex};
+use std::collections::HashMap;
+
+/// How to build a machine from a patch.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct BuildOptions {
+    pub pots: PotMode,
+}
+
+/// A validated, compiled patch, ready to run any number of times.
+#[derive(Debug, Clone)]
+pub struct Machine {
+    pub(crate) program: Program,
+    pub(crate) ids: Vec<String>,
+    pub(crate) kinds: Vec<String>,
+    pub(crate) pens: Vec<(Pen, u32)>,
+    /// Component indices in evaluation order (algebraic blocks), then the integrators.
+    pub(crate) order: Vec<u32>,
+    pub(crate) settings: Vec<(String, f64)>,
+    pub name: String,
+}
+
+impl Machine {
+    /// Validates and compiles; every mistake comes back at once.
+    pub fn build(patch: &Patch, options: &BuildOptions) -> Result<Machine, Diagnostics> {
+        let mut diags = Diagnostics::default();
+        let mut blocks: Vec<Option<Block<Input>>> = Vec::with_capacity(patch.components.len());
+        for component in &patch.components {
+            let Some(kind) = KINDS.iter().find(|k| k.name == component.kind) else {
+                let names = KINDS.iter().map(|k| k.name);
+                let help = match closest(&component.kind, names.clone()) {
+                    Some(s) => format!("did you mean `{s}`?"),
+                    None => format!("the kinds are: {}", names.collect::<Vec<_>>().join(", ")),
+                };
+                diags.push(
+                    Diagnostic::new(component.location.clone(), format!("unknown component kind `{}`", component.kind))
+                        .component(&component.id)
+                        .help(help),
+                );
+                blocks.push(None);
+                continue;
+            };
+            let mut ctx = Ctx { patch, component, pots: options.pots, diags: &mut diags };
+            blocks.push((kind.build)(&mut ctx));
+        }
+
+        let index: HashMap<&str, u32> = patch.components.iter().enumerate().map(|(i, c)| (c.id.as_str(), i as u32)).collect();
+        let ids = || patch.components.iter().map(|c| c.id.as_str());
+        let unknown = |input: &Input, owner: &str, diags: &mut Diagnostics| {
+            let mut d = Diagnostic::new(input.location.clone(), format!("input `{}` names no component of the patch", input.source))
+                .component(owner);
+            if let Some(s) = closest(&input.source, ids()) {
+                d = d.help(format!("did you mean `{s}`?"));
+            }
+            diags.push(d);
+        };
+        for (c, block) in patch.components.iter().zip(&blocks) {
+            for input in block.iter().flat_map(|b| b.inputs()) {
+                if !index.contains_key(input.source.as_str()) {
+                    unknown(input, &c.id, &mut diags);
+                }
+            }
+        }
+        let mut pens = Vec::new();
+        for pen in &patch.pens {
+            match index.get(pen.signal.as_str()) {
+                Some(&i) => pens.push((pen.clone(), i)),
+                None => {
+                    let mut d = Diagnostic::new(pen.location.clone(), format!("pen `{}` records `{}`, which is no component of the patch", pen.id, pen.signal));
+                    if let Some(s) = closest(&pen.signal, ids()) {
+                        d = d.help(format!("did you mean `{s}`?"));
+                    }
+                    diags.push(d);
+                }
+            }
+        }
+        if !diags.is_empty() {
+            return Err(diags.into_result(()).unwrap_err());
+        }
+        let blocks: Vec<Block<Input>> = blocks.into_iter().map(|b| b.expect("no diagnostics, so every block was built")).collect();
+        let order = evaluation_order(patch, &blocks, &index).map_err(Diagnostics::from)?;
+
+        let settings = patch
+            .components
+            .iter()
+            .zip(&blocks)
+            .filter_map(|(c, b)| match b {
+                Block::Potentiometer(p) => Some((c.id.clone(), p.setting)),
+                _ => None,
+            })
+            .collect();
+        let program = lower(patch, blocks, &order, &index);
+        let mut full_order = order;
+        full_order.extend(program.states.iter().map(|(dst, _)| *dst));
+        Ok(Machine {
+            program,
+            ids: patch.components.iter().map(|c| c.id.clone()).collect(),
+            kinds: patch.components.iter().map(|c| c.kind.clone()).collect(),
+            pens,
+            order: full_order,
+            settings,
+            name: patch.name.clone(),
+        })
+    }
+
+    /// `(id, kind)` in the order the machine evaluates them; integrators last.
+    pub fn order(&self) -> impl Iterator<Item = (&str, &str)> {
+        self.order.iter().map(|&i| (self.ids[i as usize].as_str(), self.kinds[i as usize].as_str()))
+    }
+
+    pub fn pens(&self) -> impl Iterator<Item = &Pen> {
+        self.pens.iter().map(|(p, _)| p)
+    }
+
+    /// The pot settings this machine uses, by id.
+    pub fn pot_settings(&self) -> &[(String, f64)] {
+        &self.settings
+    }
+
+    pub fn program(&self) -> &Program {
+        &self.program
+    }
+
+    pub fn component_count(&self) -> usize {
+        self.ids.len()
+    }
+
+    /// The signal index of a component, for reading a run's raw signals.
+    pub fn signal(&self, id: &str) -> Option<usize> {
+        self.ids.iter().position(|i| i == id)
+    }
+
+    pub(crate) fn id(&self, signal: u32) -> &str {
+        &self.ids[signal as usize]
+    }
+}
+
+/// Topological order of the blocks whose outputs follow their inputs at once; a cycle among
+/// them is an algebraic loop, reported with every component on it.
+fn evaluation_order(patch: &Patch, blocks: &[Block<Input>], index: &HashMap<&str, u32>) -> Result<Vec<u32>, Diagnostic> {
+    let mut g: DiGraph<u32, ()> = DiGraph::with_capacity(blocks.len(), blocks.len() * 2);
+    let nodes: Vec<NodeIndex> = (0..blocks.len() as u32).map(|i| g.add_node(i)).collect();
+    for (i, b) in blocks.iter().enumerate() {
+        if b.feeds_through() {
+            for input in b.inputs() {
+                g.add_edge(nodes[index[input.source.as_str()] as usize], nodes[i], ());
+            }
+        }
+    }
+    match toposort(&g, None) {
+        Ok(sorted) => Ok(sorted
+            .into_iter()
+            .map(|n| g[n])
+            .filter(|&i| !matches!(blocks[i as usize], Block::Integrator(_)))
+            .collect()),
+        Err(cycle) => {
+            let at = g[cycle.node_id()];
+            let scc = tarjan_scc(&g).into_iter().find(|s| s.iter().any(|n| g[*n] == at)).unwrap_or_default();
+            let mut names: Vec<&str> = scc.iter().map(|n| patch.components[g[*n] as usize].id.as_str()).collect();
+            names.sort_unstable();
+            let first = &patch.components[at as usize];
+            Err(Diagnostic::new(first.location.clone(), format!("algebraic loop with no integrator in it: {}", names.join(" → ")))
+                .component(&first.id)
+                .help("every feedback loop on the patch board must pass through an integrator (or a sample-hold)"))
+        }
+    }
+}
+
+/// Replaces ids by signal indices and lays the blocks out flat.
+fn lower(patch: &Patch, blocks: Vec<Block<Input>>, order: &[u32], index: &HashMap<&str, u32>) -> Program {
+    let mut resolve = |i: Input| Term { src: index[i.source.as_str()], gain: i.gain };
+    let mut compiled: Vec<Option<Block<Term>>> = blocks.into_iter().map(|b| Some(b.map(&mut resolve))).collect();
+    let mut program = Program {
+        ops: Vec::with_capacity(order.len()),
+        states: Vec::new(),
+        comparators: 0,
+        holds: Vec::new(),
+        signals: compiled.len(),
+        amplifiers: Vec::new(),
+        breaks: Vec::new(),
+        time_scale: patch.time_scale,
+    };
+    for (i, b) in compiled.iter_mut().enumerate() {
+        if let Some(Block::Integrator(integ)) = b {
+            program.states.push((i as u32, integ.clone()));
+        }
+        if b.as_ref().is_some_and(|b| b.can_overload()) {
+            program.amplifiers.push(i as u32);
+        }
+    }
+    for &i in order {
+        let mut b = compiled[i as usize].take().expect("each block is placed once");
+        match &mut b {
+            Block::Comparator(c) => {
+                c.slot = program.comparators as u32;
+                program.comparators += 1;
+            }
+            Block::TrackHold(h) => {
+                h.slot = program.holds.len() as u32;
+                program.holds.push(Hold::Track { input: h.input, control: h.control });
+            }
+            Block::SampleHold(h) => {
+                h.slot = program.holds.len() as u32;
+                program.holds.push(Hold::Sample { input: h.input, period: h.period });
+            }
+            Block::Command(c) => program.breaks.extend(c.function.breaks()),
+            _ => {}
+        }
+        program.ops.push((i, b));
+    }
+    program.breaks.sort_by(f64::total_cmp);
+    program.breaks.dedup();
+    program
+}

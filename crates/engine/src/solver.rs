@@ -1,0 +1,114 @@
+//! The two steppers: classical RK4 and Dormand–Prince 5(4) with its dense output.
+
+use crate::program::{Modes, Program};
+
+/// Scratch space for one run, allocated once.
+pub(crate) struct Work {
+    pub v: Vec<f64>,
+    pub k: [Vec<f64>; 7],
+    pub xt: Vec<f64>,
+    pub y1: Vec<f64>,
+}
+
+impl Work {
+    pub fn new(p: &Program) -> Self {
+        let n = p.state_count();
+        Work { v: vec![0.0; p.signal_count()], k: std::array::from_fn(|_| vec![0.0; n]), xt: vec![0.0; n], y1: vec![0.0; n] }
+    }
+}
+
+/// One RK4 step of size `h` from (t, x), with `w.k[0]` already the rate at (t, x).
+/// Leaves the new state in `x`.
+#[inline]
+pub(crate) fn rk4_step(p: &Program, t: f64, h: f64, x: &mut [f64], w: &mut Work, held: &[f64]) {
+    let Work { v, k, xt, .. } = w;
+    let [k1, k2, k3, k4, ..] = k;
+    let n = x.len();
+    for i in 0..n {
+        xt[i] = x[i] + 0.5 * h * k1[i];
+    }
+    p.eval(t + 0.5 * h, t, xt, v, k2, None, held);
+    for i in 0..n {
+        xt[i] = x[i] + 0.5 * h * k2[i];
+    }
+    p.eval(t + 0.5 * h, t, xt, v, k3, None, held);
+    for i in 0..n {
+        xt[i] = x[i] + h * k3[i];
+    }
+    p.eval(t + h, t, xt, v, k4, None, held);
+    for i in 0..n {
+        x[i] += h / 6.0 * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]);
+    }
+}
+
+const C: [f64; 7] = [0.0, 0.2, 0.3, 0.8, 8.0 / 9.0, 1.0, 1.0];
+const A: [[f64; 6]; 7] = [
+    [0.0; 6],
+    [0.2, 0.0, 0.0, 0.0, 0.0, 0.0],
+    [3.0 / 40.0, 9.0 / 40.0, 0.0, 0.0, 0.0, 0.0],
+    [44.0 / 45.0, -56.0 / 15.0, 32.0 / 9.0, 0.0, 0.0, 0.0],
+    [19372.0 / 6561.0, -25360.0 / 2187.0, 64448.0 / 6561.0, -212.0 / 729.0, 0.0, 0.0],
+    [9017.0 / 3168.0, -355.0 / 33.0, 46732.0 / 5247.0, 49.0 / 176.0, -5103.0 / 18656.0, 0.0],
+    [35.0 / 384.0, 0.0, 500.0 / 1113.0, 125.0 / 192.0, -2187.0 / 6784.0, 11.0 / 84.0],
+];
+/// Fifth-order weights minus fourth-order weights: the error estimate.
+const E: [f64; 7] = [71.0 / 57600.0, 0.0, -71.0 / 16695.0, 71.0 / 1920.0, -17253.0 / 339200.0, 22.0 / 525.0, -1.0 / 40.0];
+/// Dense-output coefficients (Hairer, Nørsett & Wanner, `contd5`).
+const D: [f64; 7] = [
+    -12715105075.0 / 11282082432.0,
+    0.0,
+    87487479700.0 / 32700410799.0,
+    -10690763975.0 / 1880347072.0,
+    701980252875.0 / 199316789632.0,
+    -1453857185.0 / 822651844.0,
+    69997945.0 / 29380423.0,
+];
+
+/// One Dormand–Prince attempt of size `h` from (t, x) with modes frozen; `w.k[0]` holds the
+/// rate at (t, x). The candidate state goes to `w.y1`, its rate to `w.k[6]` and its signals
+/// to `w.v`. Returns the scaled error norm (accept when ≤ 1).
+pub(crate) fn dopri_step(p: &Program, t: f64, h: f64, x: &[f64], w: &mut Work, modes: &Modes, held: &[f64], rtol: f64, atol: f64) -> f64 {
+    let n = x.len();
+    for s in 1..7 {
+        for i in 0..n {
+            let mut acc = 0.0;
+            for (j, a) in A[s].iter().enumerate().take(s) {
+                acc += a * w.k[j][i];
+            }
+            w.xt[i] = x[i] + h * acc;
+        }
+        p.eval(t + C[s] * h, t, &w.xt, &mut w.v, &mut w.k[s], Some(modes), held);
+    }
+    // The seventh stage is evaluated at the fifth-order solution itself (FSAL).
+    w.y1.copy_from_slice(&w.xt);
+    if n == 0 {
+        return 0.0;
+    }
+    let mut acc = 0.0;
+    for i in 0..n {
+        let mut e = 0.0;
+        for (j, ej) in E.iter().enumerate() {
+            e += ej * w.k[j][i];
+        }
+        let scale = atol + rtol * x[i].abs().max(w.y1[i].abs());
+        acc += (h * e / scale).powi(2);
+    }
+    (acc / n as f64).sqrt()
+}
+
+/// The state at fraction θ ∈ [0, 1] of the last Dormand–Prince step (fourth-order dense output).
+pub(crate) fn dopri_dense(h: f64, theta: f64, x0: &[f64], w: &Work, out: &mut [f64]) {
+    let s = 1.0 - theta;
+    for i in 0..x0.len() {
+        let y0 = x0[i];
+        let dy = w.y1[i] - y0;
+        let bspl = h * w.k[0][i] - dy;
+        let r4 = dy - h * w.k[6][i] - bspl;
+        let mut r5 = 0.0;
+        for (j, d) in D.iter().enumerate() {
+            r5 += d * w.k[j][i];
+        }
+        r5 *= h;
+        out[i] = y0 + theta * (dy + s * (bspl + theta * (r4 + s * r5)));
+    }
+}

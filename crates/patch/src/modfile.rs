@@ -1,0 +1,143 @@
+//! Modifications: a file that adds components to a base patch and rewires its inputs.
+//!
+//! ```yaml
+//! mod: fig10-viscous-damping
+//! description: negative feedback of θ̇ across integrator 25 through pot 33
+//! inputs:  {a33: 0.005}                       # new run inputs
+//! parameters: {rho: {value: 64, unit: lbm/ft^3}}
+//! add:     {pot33: {kind: pot, input: int25, expression: a33}}
+//! connect: {int25: [pot33*10]}                # appended to the inputs of existing components
+//! set:     {pot31: {setting: 0.3}}            # fields of existing components replaced
+//! remove:  [sw_friction]
+//! pens:    [{id: t_d, signal: sum40, full_scale: 1e6, unit: in-lbf}]
+//! ```
+//!
+//! Every reference to a component the patch does not have is an error, located in the mod.
+
+use crate::diag::{closest, Diagnostic, Diagnostics};
+use crate::fields::{check_keys, expect_map, text};
+use crate::patch::{read, Component, Patch};
+use crate::yaml::{self, Node, Value};
+use std::path::Path;
+use std::sync::Arc;
+
+const MOD_KEYS: &[&str] =
+    &["mod", "title", "description", "source", "base", "inputs", "parameters", "add", "connect", "set", "remove", "pens"];
+
+impl Patch {
+    /// Applies a modification file; all its mistakes are reported together.
+    pub fn apply_mod(&mut self, path: &Path) -> Result<(), Diagnostics> {
+        let file = Arc::new(path.to_path_buf());
+        let root = yaml::parse(&read(path)?, &file)?;
+        let mut diags = Diagnostics::default();
+        if expect_map(&root, "a mod file", &mut diags).is_none() {
+            return Err(diags);
+        }
+        check_keys(&root, MOD_KEYS, "a mod", None, &mut diags);
+        let name = root
+            .get("mod")
+            .and_then(|n| n.as_str())
+            .map(str::to_string)
+            .unwrap_or_else(|| path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default());
+        if let Some(p) = root.get("parameters") {
+            self.add_parameters(p, &mut diags);
+        }
+        if let Some(i) = root.get("inputs") {
+            self.read_inputs(i, &mut diags);
+        }
+        if let Some(remove) = root.get("remove") {
+            for item in remove.as_seq().unwrap_or(std::slice::from_ref(remove)) {
+                let Some(id) = self.existing(item, "remove", &mut diags) else { continue };
+                self.components.retain(|c| c.id != id);
+            }
+        }
+        if let Some(add) = root.get("add") {
+            for (id, body) in expect_map(add, "`add`", &mut diags).unwrap_or(&[]) {
+                let Some(c) = Component::parse_entry(id, body, &mut diags) else { continue };
+                if self.component(&c.id).is_some() {
+                    diags.push(
+                        Diagnostic::new(c.location.clone(), "the mod adds a component the patch already has")
+                            .component(&c.id)
+                            .help("use `set:` to change an existing component, or choose a new id"),
+                    );
+                    continue;
+                }
+                self.components.push(c);
+            }
+        }
+        if let Some(connect) = root.get("connect") {
+            for (id, extra) in expect_map(connect, "`connect`", &mut diags).unwrap_or(&[]) {
+                let Some(target) = self.existing(id, "connect to", &mut diags) else { continue };
+                let extra: Vec<Node> = extra.as_seq().map(<[Node]>::to_vec).unwrap_or_else(|| vec![extra.clone()]);
+                let c = self.component_mut(&target).expect("checked above");
+                append_inputs(c, id, extra);
+            }
+        }
+        if let Some(set) = root.get("set") {
+            for (id, fields) in expect_map(set, "`set`", &mut diags).unwrap_or(&[]) {
+                let Some(target) = self.existing(id, "set", &mut diags) else { continue };
+                let Some(entries) = expect_map(fields, "the fields to set", &mut diags) else { continue };
+                let c = self.component_mut(&target).expect("checked above");
+                for (k, v) in entries {
+                    if k.as_str() == Some("kind") {
+                        c.kind = v.as_str().unwrap_or_default().to_string();
+                    } else {
+                        c.set_field(k.clone(), v.clone());
+                    }
+                }
+            }
+        }
+        if let Some(pens) = root.get("pens") {
+            self.read_pens(pens, &mut diags);
+        }
+        if !diags.is_empty() {
+            return Err(diags);
+        }
+        self.mods.push(name);
+        Ok(())
+    }
+
+    /// The id a mod names, when the patch has that component; else a located diagnostic.
+    fn existing(&self, node: &Node, verb: &str, diags: &mut Diagnostics) -> Option<String> {
+        let id = match text(node, "a component id") {
+            Ok(id) => id,
+            Err(d) => {
+                diags.push(d);
+                return None;
+            }
+        };
+        if self.component(id).is_some() {
+            return Some(id.to_string());
+        }
+        let mut d = Diagnostic::new(
+            node.location.clone(),
+            format!("the mod tries to {verb} `{id}`, which patch `{}` does not have", self.name),
+        )
+        .component(id);
+        if let Some(s) = closest(id, self.components.iter().map(|c| c.id.as_str())) {
+            d = d.help(format!("did you mean `{s}`?"));
+        }
+        diags.push(d);
+        None
+    }
+}
+
+/// Appends inputs to a component's `inputs` list; a single `input` becomes the list's first.
+fn append_inputs(c: &mut Component, at: &Node, extra: Vec<Node>) {
+    let key = |name: &str| Node {
+        value: Value::Scalar { text: name.to_string(), quoted: false },
+        location: at.location.clone(),
+    };
+    let mut items: Vec<Node> = Vec::new();
+    if let Some(pos) = c.fields.iter().position(|(k, _)| k.as_str() == Some("input")) {
+        items.push(c.fields.remove(pos).1);
+    }
+    if let Some(existing) = c.field("inputs") {
+        match existing.as_seq() {
+            Some(list) => items.extend(list.iter().cloned()),
+            None => items.push(existing.clone()),
+        }
+    }
+    items.extend(extra);
+    c.set_field(key("inputs"), Node { value: Value::Seq(items), location: at.location.clone() });
+}

@@ -1,0 +1,156 @@
+//! Parameter files: named physical constants with units (Table I), usable in pot expressions.
+//!
+//! ```yaml
+//! title: Table I — system values
+//! parameters:
+//!   A:     {value: 80, unit: in^2, description: ram area}
+//!   Q_max: {value: K5*z_max*sqrt(p_max), unit: in^3/s}   # an expression over earlier entries
+//! ```
+
+use crate::diag::{Diagnostic, Diagnostics, Location};
+use crate::expr::Expr;
+use crate::fields::{check_keys, expect_map, text};
+use crate::yaml::{self, Node};
+use std::path::Path;
+use std::sync::Arc;
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct Parameter {
+    pub name: String,
+    pub value: f64,
+    pub unit: Option<String>,
+    pub description: Option<String>,
+    pub location: Location,
+}
+
+/// An ordered set of named constants.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Parameters {
+    pub title: Option<String>,
+    pub entries: Vec<Parameter>,
+}
+
+impl Parameters {
+    pub fn get(&self, name: &str) -> Option<f64> {
+        self.entries.iter().find(|p| p.name == name).map(|p| p.value)
+    }
+
+    pub fn names(&self) -> impl Iterator<Item = &str> {
+        self.entries.iter().map(|p| p.name.as_str())
+    }
+
+    /// Sets an existing parameter's value (a `--set` override). False when there is none.
+    pub fn set(&mut self, name: &str, value: f64) -> bool {
+        match self.entries.iter_mut().find(|p| p.name == name) {
+            Some(p) => {
+                p.value = value;
+                true
+            }
+            None => false,
+        }
+    }
+
+    pub fn load(path: &Path) -> Result<Parameters, Diagnostics> {
+        let text = std::fs::read_to_string(path).map_err(|e| {
+            Diagnostic::new(Location::file_start(path), format!("cannot read the parameter file: {e}"))
+        })?;
+        Self::parse(&text, path)
+    }
+
+    pub fn parse(text_in: &str, path: &Path) -> Result<Parameters, Diagnostics> {
+        let file = Arc::new(path.to_path_buf());
+        let root = yaml::parse(text_in, &file)?;
+        let mut diags = Diagnostics::default();
+        check_keys(&root, &["title", "parameters", "source"], "a parameter file", None, &mut diags);
+        let mut out = Parameters {
+            title: root.get("title").and_then(|t| t.as_str()).map(str::to_string),
+            entries: Vec::new(),
+        };
+        let Some(list) = root.get("parameters") else {
+            diags.push(
+                Diagnostic::new(root.location.clone(), "the parameter file has no `parameters:` mapping")
+                    .help("list the constants as `parameters: {NAME: {value: 1.0, unit: in}}`"),
+            );
+            return diags.into_result(out);
+        };
+        let mut seen = std::collections::HashSet::new();
+        for (k, v) in expect_map(list, "`parameters`", &mut diags).unwrap_or(&[]) {
+            let name = match text(k, "a parameter name") {
+                Ok(n) => n.to_string(),
+                Err(d) => {
+                    diags.push(d);
+                    continue;
+                }
+            };
+            if !seen.insert(name.clone()) {
+                diags.push(Diagnostic::new(k.location.clone(), format!("parameter `{name}` is defined twice")));
+                continue;
+            }
+            match out.read_entry(&name, v) {
+                Ok(p) => out.entries.push(p),
+                Err(d) => diags.extend(d),
+            }
+        }
+        diags.into_result(out)
+    }
+
+    fn read_entry(&self, name: &str, v: &Node) -> Result<Parameter, Diagnostics> {
+        let (value_node, unit, description) = if v.as_map().is_some() {
+            let mut diags = Diagnostics::default();
+            check_keys(v, &["value", "unit", "description", "reading"], "a parameter", None, &mut diags);
+            if !diags.is_empty() {
+                return Err(diags);
+            }
+            let value = v.get("value").ok_or_else(|| {
+                Diagnostic::new(v.location.clone(), format!("parameter `{name}` has no `value`"))
+            })?;
+            let s = |k: &str| v.get(k).and_then(|n| n.as_str()).map(str::to_string);
+            (value, s("unit"), s("description"))
+        } else {
+            (v, None, None)
+        };
+        let value = self.evaluate(name, value_node)?;
+        Ok(Parameter { name: name.to_string(), value, unit, description, location: value_node.location.clone() })
+    }
+
+    fn evaluate(&self, name: &str, node: &Node) -> Result<f64, Diagnostic> {
+        if let Some(x) = node.as_f64() {
+            return Ok(x);
+        }
+        let src = node.as_str().unwrap_or("");
+        let e = Expr::parse(src).map_err(|e| {
+            Diagnostic::new(node.location.clone(), format!("parameter `{name}`: bad expression `{src}`: {e}"))
+        })?;
+        e.eval(&|n| self.get(n)).map_err(|e| {
+            Diagnostic::new(node.location.clone(), format!("parameter `{name}`: {e}"))
+                .help("an expression may use only parameters defined above it")
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn values_units_and_derived_entries() {
+        let p = Parameters::parse(
+            "parameters:\n  a: {value: 2, unit: in}\n  b: 3\n  c: {value: a*b}\n",
+            Path::new("p.yaml"),
+        )
+        .unwrap();
+        assert_eq!(p.get("c"), Some(6.0));
+        assert_eq!(p.entries[0].unit.as_deref(), Some("in"));
+    }
+
+    #[test]
+    fn mistakes_are_all_reported() {
+        let e = Parameters::parse(
+            "parameters:\n  a: {valu: 2}\n  b: c*2\n  b: 1\n",
+            Path::new("p.yaml"),
+        )
+        .unwrap_err();
+        assert_eq!(e.len(), 3, "{e}");
+        assert!(e.to_string().contains("did you mean `value`?"));
+    }
+}

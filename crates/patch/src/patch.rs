@@ -1,0 +1,465 @@
+//! The patch board: components by id, run inputs, recorder pens, run defaults.
+//!
+//! A [`Patch`] is the format's whole meaning before any component is understood: every
+//! component is its kind plus its located fields, which the engine interprets. Loading a patch
+//! also loads its parameter file, its `base` patch and its `mods`, in that order.
+
+use crate::diag::{closest, Diagnostic, Diagnostics, Location};
+use crate::fields::{check_keys, expect_map, number, text};
+use crate::params::{Parameter, Parameters};
+use crate::signal::TimeFunction;
+use crate::yaml::{self, Node};
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+/// One component as patched: its kind and the fields the engine reads.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Component {
+    pub id: String,
+    pub kind: String,
+    /// Where the component's id stands.
+    pub location: Location,
+    /// Every key but `kind`, in the order written.
+    pub fields: Vec<(Node, Node)>,
+}
+
+impl Component {
+    pub fn field(&self, key: &str) -> Option<&Node> {
+        self.fields.iter().find(|(k, _)| k.as_str() == Some(key)).map(|(_, v)| v)
+    }
+
+    /// Sets a field, replacing an existing one with the same key.
+    pub fn set_field(&mut self, key: Node, value: Node) {
+        match self.fields.iter_mut().find(|(k, _)| k.as_str() == key.as_str()) {
+            Some(slot) => slot.1 = value,
+            None => self.fields.push((key, value)),
+        }
+    }
+
+    pub(crate) fn parse_entry(id: &Node, body: &Node, diags: &mut Diagnostics) -> Option<Component> {
+        let id_text = match text(id, "a component id") {
+            Ok(t) => t.to_string(),
+            Err(d) => {
+                diags.push(d);
+                return None;
+            }
+        };
+        let Some(entries) = body.as_map() else {
+            diags.push(
+                Diagnostic::new(body.location.clone(), format!("a component must be a mapping, found {}", body.describe()))
+                    .component(&id_text)
+                    .help("write `ID: {kind: pot, input: …, setting: …}`"),
+            );
+            return None;
+        };
+        let Some(kind) = body.get("kind") else {
+            diags.push(
+                Diagnostic::new(id.location.clone(), "the component has no `kind`")
+                    .component(&id_text)
+                    .help("add e.g. `kind: summer`; `patchboard kinds` lists every kind"),
+            );
+            return None;
+        };
+        let kind = match text(kind, "`kind`") {
+            Ok(k) => k.to_string(),
+            Err(d) => {
+                diags.push(d.component(&id_text));
+                return None;
+            }
+        };
+        let fields = entries.iter().filter(|(k, _)| k.as_str() != Some("kind")).cloned().collect();
+        Some(Component { id: id_text, kind, location: id.location.clone(), fields })
+    }
+}
+
+/// A value given to a run: a number (used in pot expressions) or a command signal.
+#[derive(Debug, Clone, PartialEq)]
+pub enum InputValue {
+    Number(f64),
+    Signal(TimeFunction),
+}
+
+/// A declared run input with its default; `--set NAME=VALUE` overrides it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RunInput {
+    pub name: String,
+    pub value: InputValue,
+    pub unit: Option<String>,
+    pub description: Option<String>,
+    pub location: Location,
+}
+
+/// A recorder pen: which signal, and how a machine unit reads in physical units.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Pen {
+    /// Column name in the CSV, e.g. `theta`.
+    pub id: String,
+    /// What the chart prints, e.g. `θ`.
+    pub label: String,
+    /// The component whose output the pen draws.
+    pub signal: String,
+    /// Physical value at +1 machine unit.
+    pub full_scale: f64,
+    pub unit: String,
+    /// The amplifier delivers the negative of the quantity (inverting amplifiers).
+    pub invert: bool,
+    pub location: Location,
+}
+
+impl Pen {
+    /// The physical reading of a machine-unit value.
+    pub fn physical(&self, machine: f64) -> f64 {
+        let v = machine * self.full_scale;
+        if self.invert {
+            -v
+        } else {
+            v
+        }
+    }
+}
+
+/// Run settings a patch may carry; the command line overrides each.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct RunDefaults {
+    pub t_end: Option<f64>,
+    pub dt: Option<f64>,
+    pub sample: Option<f64>,
+    pub method: Option<String>,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct Patch {
+    pub name: String,
+    pub title: Option<String>,
+    pub file: PathBuf,
+    pub parameters: Parameters,
+    /// Machine time = β · problem time.
+    pub time_scale: f64,
+    pub inputs: Vec<RunInput>,
+    pub components: Vec<Component>,
+    pub pens: Vec<Pen>,
+    pub run: RunDefaults,
+    /// Names of the modifications applied, in order.
+    pub mods: Vec<String>,
+}
+
+const PATCH_KEYS: &[&str] = &[
+    "patch", "title", "description", "source", "parameters", "time_scale", "base", "mods", "inputs",
+    "components", "pens", "run",
+];
+
+impl Patch {
+    /// Loads a patch file with its parameter file, base and mods.
+    pub fn load(path: &Path) -> Result<Patch, Diagnostics> {
+        Self::load_nested(path, 0)
+    }
+
+    /// Reads a patch from text; `path` names it in messages and anchors its relative paths.
+    pub fn parse(text_in: &str, path: &Path) -> Result<Patch, Diagnostics> {
+        Self::parse_nested(text_in, path, 0)
+    }
+
+    fn load_nested(path: &Path, depth: usize) -> Result<Patch, Diagnostics> {
+        Self::parse_nested(&read(path)?, path, depth)
+    }
+
+    fn parse_nested(text_in: &str, path: &Path, depth: usize) -> Result<Patch, Diagnostics> {
+        let file = Arc::new(path.to_path_buf());
+        let root = yaml::parse(text_in, &file)?;
+        let mut diags = Diagnostics::default();
+        if expect_map(&root, "a patch file", &mut diags).is_none() {
+            return Err(diags);
+        }
+        check_keys(&root, PATCH_KEYS, "a patch", None, &mut diags);
+        let dir = path.parent().unwrap_or(Path::new("."));
+
+        let mut patch = match root.get("base") {
+            Some(b) if depth < 8 => match text(b, "`base`") {
+                Ok(b) => Self::load_nested(&dir.join(b), depth + 1)?,
+                Err(d) => return Err(d.into()),
+            },
+            Some(b) => return Err(Diagnostic::new(b.location.clone(), "patches name each other as `base` in a circle").into()),
+            None => Patch {
+                name: String::new(),
+                title: None,
+                file: path.to_path_buf(),
+                parameters: Parameters::default(),
+                time_scale: 1.0,
+                inputs: Vec::new(),
+                components: Vec::new(),
+                pens: Vec::new(),
+                run: RunDefaults::default(),
+                mods: Vec::new(),
+            },
+        };
+        patch.file = path.to_path_buf();
+        patch.name = match root.get("patch").and_then(|n| n.as_str()) {
+            Some(n) => n.to_string(),
+            None => path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default(),
+        };
+        if let Some(t) = root.get("title").and_then(|n| n.as_str()) {
+            patch.title = Some(t.to_string());
+        }
+        if let Some(p) = root.get("parameters") {
+            match text(p, "`parameters` (the parameter file)") {
+                Ok(f) => match Parameters::load(&dir.join(f)) {
+                    Ok(params) => patch.parameters = params,
+                    Err(e) => diags.extend(e),
+                },
+                Err(d) => diags.push(d),
+            }
+        }
+        if let Some(b) = root.get("time_scale") {
+            match number(b, "`time_scale`") {
+                Ok(v) if v > 0.0 => patch.time_scale = v,
+                Ok(v) => diags.push(Diagnostic::new(b.location.clone(), format!("`time_scale` must be positive, not {v}"))),
+                Err(d) => diags.push(d),
+            }
+        }
+        if let Some(inputs) = root.get("inputs") {
+            patch.read_inputs(inputs, &mut diags);
+        }
+        if let Some(cs) = root.get("components") {
+            for (id, body) in expect_map(cs, "`components`", &mut diags).unwrap_or(&[]) {
+                if let Some(c) = Component::parse_entry(id, body, &mut diags) {
+                    if patch.components.iter().any(|o| o.id == c.id) && root.get("base").is_none() {
+                        diags.push(
+                            Diagnostic::new(c.location.clone(), "duplicate component id")
+                                .component(&c.id)
+                                .help("every component needs its own id; rename one of them"),
+                        );
+                        continue;
+                    }
+                    patch.put_component(c);
+                }
+            }
+        }
+        if let Some(pens) = root.get("pens") {
+            patch.read_pens(pens, &mut diags);
+        }
+        if let Some(run) = root.get("run") {
+            patch.read_run(run, &mut diags);
+        }
+        if !diags.is_empty() {
+            return Err(diags);
+        }
+        if let Some(mods) = root.get("mods") {
+            let Some(list) = mods.as_seq() else {
+                return Err(Diagnostic::new(mods.location.clone(), "`mods` must be a list of files").into());
+            };
+            for m in list {
+                let f = text(m, "a mod file").map_err(Diagnostics::from)?;
+                patch.apply_mod(&dir.join(f))?;
+            }
+        }
+        Ok(patch)
+    }
+
+    /// Adds a component, replacing one with the same id (a derived patch overriding its base).
+    pub fn put_component(&mut self, c: Component) {
+        match self.components.iter_mut().find(|o| o.id == c.id) {
+            Some(slot) => *slot = c,
+            None => self.components.push(c),
+        }
+    }
+
+    pub fn component(&self, id: &str) -> Option<&Component> {
+        self.components.iter().find(|c| c.id == id)
+    }
+
+    pub fn component_mut(&mut self, id: &str) -> Option<&mut Component> {
+        self.components.iter_mut().find(|c| c.id == id)
+    }
+
+    pub fn input(&self, name: &str) -> Option<&RunInput> {
+        self.inputs.iter().find(|i| i.name == name)
+    }
+
+    /// The value of a name in a pot expression: a numeric run input, else a parameter.
+    pub fn lookup(&self, name: &str) -> Option<f64> {
+        match self.input(name).map(|i| &i.value) {
+            Some(InputValue::Number(v)) => Some(*v),
+            Some(InputValue::Signal(_)) => None,
+            None => self.parameters.get(name),
+        }
+    }
+
+    /// Every name an expression may use.
+    pub fn names(&self) -> Vec<&str> {
+        let mut v: Vec<&str> = self.inputs.iter().map(|i| i.name.as_str()).collect();
+        v.extend(self.parameters.names());
+        v
+    }
+
+    /// Applies `--set NAME=VALUE`: a run input (number or command signal, as YAML) or a
+    /// parameter (a number).
+    pub fn set(&mut self, name: &str, value: &str) -> Result<(), String> {
+        let node = yaml::parse(value, &Arc::new(PathBuf::from("--set"))).map_err(|d| d.message)?;
+        if let Some(input) = self.inputs.iter_mut().find(|i| i.name == name) {
+            input.value = match node.as_f64() {
+                Some(v) => InputValue::Number(v),
+                None => InputValue::Signal(
+                    TimeFunction::from_node(&node, &format!("run input `{name}`"))
+                        .map_err(|d| d.0.first().map(|d| d.message.clone()).unwrap_or_default())?,
+                ),
+            };
+            return Ok(());
+        }
+        if self.parameters.get(name).is_some() {
+            let v = node.as_f64().ok_or_else(|| format!("parameter `{name}` takes a number, not `{value}`"))?;
+            self.parameters.set(name, v);
+            return Ok(());
+        }
+        let names = self.names();
+        let hint = closest(name, names.iter().copied()).map(|s| format!("; did you mean `{s}`?")).unwrap_or_default();
+        Err(format!("`{name}` is neither a run input nor a parameter of patch `{}`{hint}", self.name))
+    }
+
+    pub(crate) fn read_inputs(&mut self, node: &Node, diags: &mut Diagnostics) {
+        for (k, v) in expect_map(node, "`inputs`", diags).unwrap_or(&[]) {
+            let name = match text(k, "a run input name") {
+                Ok(n) => n.to_string(),
+                Err(d) => {
+                    diags.push(d);
+                    continue;
+                }
+            };
+            let (default, unit, description) = if v.as_map().is_some() {
+                check_keys(v, &["default", "unit", "description"], "a run input", None, diags);
+                let s = |key: &str| v.get(key).and_then(|n| n.as_str()).map(str::to_string);
+                match v.get("default") {
+                    Some(d) => (d, s("unit"), s("description")),
+                    None => {
+                        diags.push(Diagnostic::new(k.location.clone(), format!("run input `{name}` has no `default`")));
+                        continue;
+                    }
+                }
+            } else {
+                (v, None, None)
+            };
+            let value = match default.as_f64() {
+                Some(x) => InputValue::Number(x),
+                None => match TimeFunction::from_node(default, &format!("run input `{name}`")) {
+                    Ok(f) => InputValue::Signal(f),
+                    Err(e) => {
+                        diags.extend(e);
+                        continue;
+                    }
+                },
+            };
+            let input = RunInput { name, value, unit, description, location: k.location.clone() };
+            match self.inputs.iter_mut().find(|i| i.name == input.name) {
+                Some(slot) => *slot = input,
+                None => self.inputs.push(input),
+            }
+        }
+    }
+
+    pub(crate) fn read_pens(&mut self, node: &Node, diags: &mut Diagnostics) {
+        let Some(items) = node.as_seq() else {
+            diags.push(Diagnostic::new(node.location.clone(), "`pens` must be a list"));
+            return;
+        };
+        for item in items {
+            check_keys(item, &["id", "label", "signal", "full_scale", "unit", "invert"], "a pen", None, diags);
+            let get_text = |key: &str, diags: &mut Diagnostics| match item.get(key) {
+                Some(n) => text(n, &format!("the pen's `{key}`")).map(str::to_string).map_err(|d| diags.push(d)).ok(),
+                None => {
+                    diags.push(Diagnostic::new(item.location.clone(), format!("a pen needs `{key}`")));
+                    None
+                }
+            };
+            let id = get_text("id", diags);
+            let signal = get_text("signal", diags);
+            let full_scale = match item.get("full_scale").map(|n| number(n, "`full_scale`")) {
+                Some(Ok(v)) if v != 0.0 => v,
+                Some(Ok(_)) => {
+                    diags.push(Diagnostic::new(item.location.clone(), "a pen's `full_scale` cannot be 0"));
+                    continue;
+                }
+                Some(Err(d)) => {
+                    diags.push(d);
+                    continue;
+                }
+                None => 1.0,
+            };
+            let (Some(id), Some(signal)) = (id, signal) else { continue };
+            let pen = Pen {
+                label: item.get("label").and_then(|n| n.as_str()).unwrap_or(&id).to_string(),
+                unit: item.get("unit").and_then(|n| n.as_str()).unwrap_or("").to_string(),
+                invert: item.get("invert").and_then(|n| n.as_bool()).unwrap_or(false),
+                id,
+                signal,
+                full_scale,
+                location: item.location.clone(),
+            };
+            match self.pens.iter_mut().find(|p| p.id == pen.id) {
+                Some(slot) => *slot = pen,
+                None => self.pens.push(pen),
+            }
+        }
+    }
+
+    fn read_run(&mut self, node: &Node, diags: &mut Diagnostics) {
+        check_keys(node, &["t_end", "dt", "sample", "method"], "`run`", None, diags);
+        let mut num = |key: &str| {
+            let n = node.get(key)?;
+            match number(n, &format!("`run.{key}`")) {
+                Ok(v) if v > 0.0 => Some(v),
+                Ok(v) => {
+                    diags.push(Diagnostic::new(n.location.clone(), format!("`run.{key}` must be positive, not {v}")));
+                    None
+                }
+                Err(d) => {
+                    diags.push(d);
+                    None
+                }
+            }
+        };
+        let (t_end, dt, sample) = (num("t_end"), num("dt"), num("sample"));
+        self.run.t_end = t_end.or(self.run.t_end);
+        self.run.dt = dt.or(self.run.dt);
+        self.run.sample = sample.or(self.run.sample);
+        if let Some(m) = node.get("method").and_then(|n| n.as_str()) {
+            self.run.method = Some(m.to_string());
+        }
+    }
+
+    /// Adds parameters given inline (by a modification) to the parameter set.
+    pub(crate) fn add_parameters(&mut self, node: &Node, diags: &mut Diagnostics) {
+        for (k, v) in expect_map(node, "`parameters`", diags).unwrap_or(&[]) {
+            let Ok(name) = text(k, "a parameter name") else { continue };
+            let value = v.get("value").unwrap_or(v);
+            let val = match value.as_f64() {
+                Some(x) => Ok(x),
+                None => crate::expr::Expr::parse(value.as_str().unwrap_or(""))
+                    .map_err(|e| format!("bad expression: {e}"))
+                    .and_then(|e| e.eval(&|n| self.lookup(n)).map_err(|e| e.to_string())),
+            };
+            match val {
+                Ok(x) => {
+                    let p = Parameter {
+                        name: name.to_string(),
+                        value: x,
+                        unit: v.get("unit").and_then(|n| n.as_str()).map(str::to_string),
+                        description: v.get("description").and_then(|n| n.as_str()).map(str::to_string),
+                        location: k.location.clone(),
+                    };
+                    match self.parameters.entries.iter_mut().find(|e| e.name == name) {
+                        Some(slot) => *slot = p,
+                        None => self.parameters.entries.push(p),
+                    }
+                }
+                Err(m) => diags.push(Diagnostic::new(value.location.clone(), format!("parameter `{name}`: {m}"))),
+            }
+        }
+    }
+}
+
+pub(crate) fn read(path: &Path) -> Result<String, Diagnostics> {
+    std::fs::read_to_string(path).map_err(|e| {
+        Diagnostic::new(Location::file_start(path), format!("cannot read the file: {e}"))
+            .help("check the path; paths inside a patch are relative to the patch file")
+            .into()
+    })
+}

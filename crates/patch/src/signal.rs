@@ -1,0 +1,109 @@
+//! Time functions for commands: piecewise-constant steps and piecewise-linear ramps.
+
+use crate::diag::Diagnostic;
+use crate::fields::{breakpoints, check_keys};
+use crate::diag::Diagnostics;
+use crate::yaml::Node;
+
+/// A command signal in physical units as a function of problem time.
+#[derive(Debug, Clone, PartialEq)]
+pub enum TimeFunction {
+    /// A constant value.
+    Constant(f64),
+    /// `[t, v]` breakpoints: the value is 0 before the first and `v` from each `t` on.
+    Steps(Vec<(f64, f64)>),
+    /// `[t, v]` breakpoints joined by straight lines; held flat before the first and after the
+    /// last.
+    Ramp(Vec<(f64, f64)>),
+}
+
+impl TimeFunction {
+    pub fn at(&self, t: f64) -> f64 {
+        match self {
+            TimeFunction::Constant(v) => *v,
+            TimeFunction::Steps(points) => {
+                let n = points.partition_point(|&(ti, _)| ti <= t);
+                if n == 0 {
+                    0.0
+                } else {
+                    points[n - 1].1
+                }
+            }
+            TimeFunction::Ramp(points) => {
+                let n = points.partition_point(|&(ti, _)| ti <= t);
+                if n == 0 {
+                    points[0].1
+                } else if n == points.len() {
+                    points[n - 1].1
+                } else {
+                    let (t0, v0) = points[n - 1];
+                    let (t1, v1) = points[n];
+                    v0 + (v1 - v0) * (t - t0) / (t1 - t0)
+                }
+            }
+        }
+    }
+
+    /// The times at which the function jumps or kinks: integration steps should land on them.
+    pub fn breaks(&self) -> Vec<f64> {
+        match self {
+            TimeFunction::Constant(_) => Vec::new(),
+            TimeFunction::Steps(p) | TimeFunction::Ramp(p) => p.iter().map(|&(t, _)| t).collect(),
+        }
+    }
+
+    /// The largest magnitude the function takes.
+    pub fn peak(&self) -> f64 {
+        match self {
+            TimeFunction::Constant(v) => v.abs(),
+            TimeFunction::Steps(p) | TimeFunction::Ramp(p) => p.iter().map(|&(_, v)| v.abs()).fold(0.0, f64::max),
+        }
+    }
+
+    /// Reads `{steps: [[t, v], …]}`, `{ramp: [[t, v], …]}` or a plain number (a step at t = 0).
+    pub fn from_node(node: &Node, what: &str) -> Result<TimeFunction, Diagnostics> {
+        if let Some(v) = node.as_f64() {
+            return Ok(TimeFunction::Steps(vec![(0.0, v)]));
+        }
+        if node.as_map().is_some() {
+            let mut diags = Diagnostics::default();
+            check_keys(node, &["steps", "ramp"], what, None, &mut diags);
+            if !diags.is_empty() {
+                return Err(diags);
+            }
+            if let Some(s) = node.get("steps") {
+                return Ok(TimeFunction::Steps(breakpoints(s, "`steps`")?));
+            }
+            if let Some(r) = node.get("ramp") {
+                return Ok(TimeFunction::Ramp(breakpoints(r, "`ramp`")?));
+            }
+        }
+        Err(Diagnostic::new(
+            node.location.clone(),
+            format!("{what} must be a number, `{{steps: [[t, v], …]}}` or `{{ramp: [[t, v], …]}}`"),
+        )
+        .into())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn steps_hold_from_each_breakpoint() {
+        let f = TimeFunction::Steps(vec![(0.5, 35.0), (5.0, -10.0)]);
+        assert_eq!(f.at(0.0), 0.0);
+        assert_eq!(f.at(0.5), 35.0);
+        assert_eq!(f.at(4.99), 35.0);
+        assert_eq!(f.at(7.0), -10.0);
+    }
+
+    #[test]
+    fn ramps_interpolate_and_hold() {
+        let f = TimeFunction::Ramp(vec![(1.0, 0.0), (3.0, 10.0)]);
+        assert_eq!(f.at(0.0), 0.0);
+        assert_eq!(f.at(2.0), 5.0);
+        assert_eq!(f.at(9.0), 10.0);
+    }
+}
