@@ -53,6 +53,7 @@ impl Machine {
         }
 
         let index: HashMap<&str, u32> = patch.components.iter().enumerate().map(|(i, c)| (c.id.as_str(), i as u32)).collect();
+        link_feedback_pots(patch, &mut blocks, &index, &mut diags);
         let ids = || patch.components.iter().map(|c| c.id.as_str());
         let unknown = |input: &Input, owner: &str, diags: &mut Diagnostics| {
             let mut d = Diagnostic::new(input.location.clone(), format!("input `{}` names no component of the patch", input.source))
@@ -140,6 +141,34 @@ impl Machine {
 
     pub(crate) fn id(&self, signal: u32) -> &str {
         &self.ids[signal as usize]
+    }
+}
+
+/// A summer with `feedback: POT` divides by that pot's setting; the pot must take the
+/// summer's output as its input, as it does on the board.
+fn link_feedback_pots(patch: &Patch, blocks: &mut [Option<Block<Input>>], index: &HashMap<&str, u32>, diags: &mut Diagnostics) {
+    for i in 0..blocks.len() {
+        let Some(Block::Summer(s)) = &blocks[i] else { continue };
+        let Some((pot, at)) = s.feedback.clone() else { continue };
+        let me = &patch.components[i].id;
+        let setting = match index.get(pot.as_str()).and_then(|&j| blocks[j as usize].as_ref()) {
+            Some(Block::Potentiometer(p)) if p.input.source == *me && p.setting > 0.0 => Ok(p.setting),
+            Some(Block::Potentiometer(p)) if p.input.source != *me => Err(format!("feedback pot `{pot}` takes its input from `{}`, not from this summer", p.input.source)),
+            Some(Block::Potentiometer(_)) => Err(format!("feedback pot `{pot}` is set to 0: the amplifier would have no feedback")),
+            Some(_) => Err(format!("feedback `{pot}` is not a pot")),
+            None if index.contains_key(pot.as_str()) => continue,
+            None => Err(format!("feedback pot `{pot}` names no component of the patch")),
+        };
+        match setting {
+            Ok(a) => {
+                if let Some(Block::Summer(s)) = &mut blocks[i] {
+                    s.scale = 1.0 / a;
+                }
+            }
+            Err(m) => diags.push(
+                Diagnostic::new(at, m).component(me).help(format!("patch the pot as `{pot}: {{kind: pot, input: {me}, setting: …}}`")),
+            ),
+        }
     }
 }
 

@@ -6,7 +6,7 @@
 //! machine does and as fixed-step RK4 uses them) or frozen (held through a step by the
 //! adaptive method, which then locates the instant they change).
 
-use crate::components::{sum, Block, Integrator, Term};
+use crate::components::{Block, Integrator, Term};
 
 /// Discrete modes: comparator outputs (±1) and integrator stops (−1, 0, +1).
 #[derive(Debug, Clone, PartialEq, Default)]
@@ -65,7 +65,7 @@ impl Program {
         for (dst, op) in &self.ops {
             let y = match op {
                 Block::Potentiometer(p) => p.setting * p.input.read(v),
-                Block::Summer(s) => -sum(&s.inputs, v),
+                Block::Summer(s) => s.eval(v),
                 Block::Constant(c) => c.value,
                 Block::Command(c) => c.eval(tp, pp),
                 Block::Multiplier(m) => m.eval(v),

@@ -95,7 +95,7 @@ impl<S> Block<S> {
             Block::Divider(c) => vec![&c.numerator, &c.denominator],
             Block::Function(c) => vec![&c.input],
             Block::Limiter(c) => vec![&c.input],
-            Block::DeadZone(c) => vec![&c.input],
+            Block::DeadZone(c) => [Some(&c.input), c.bias.as_ref().map(|b| &b.0), c.bias.as_ref().map(|b| &b.1)].into_iter().flatten().collect(),
             Block::Comparator(c) => c.inputs.iter().collect(),
             Block::Switch(c) => [Some(&c.control), Some(&c.positive), c.negative.as_ref()].into_iter().flatten().collect(),
             Block::SinCos(c) => vec![&c.input],
@@ -113,7 +113,11 @@ impl<S> Block<S> {
     /// Whether the output is an amplifier's, which overloads beyond ±1 machine unit.
     /// Pots only attenuate; comparators and commands are checked where they are built.
     pub fn can_overload(&self) -> bool {
-        !matches!(self, Block::Potentiometer(_) | Block::Comparator(_) | Block::Constant(_))
+        match self {
+            Block::Potentiometer(_) | Block::Comparator(_) | Block::Constant(_) => false,
+            Block::Summer(s) => s.limits.is_none(),
+            _ => true,
+        }
     }
 
     /// The same block with every input renamed by `f`.
@@ -122,13 +126,13 @@ impl<S> Block<S> {
             Block::Constant(c) => Block::Constant(c),
             Block::Command(c) => Block::Command(c),
             Block::Potentiometer(c) => Block::Potentiometer(Potentiometer { input: f(c.input), setting: c.setting }),
-            Block::Summer(c) => Block::Summer(Summer { inputs: c.inputs.into_iter().map(f).collect() }),
+            Block::Summer(c) => Block::Summer(Summer { inputs: c.inputs.into_iter().map(&mut *f).collect(), scale: c.scale, limits: c.limits, feedback: c.feedback }),
             Block::Integrator(c) => Block::Integrator(Integrator { inputs: c.inputs.into_iter().map(f).collect(), ic: c.ic, limits: c.limits }),
             Block::Multiplier(c) => Block::Multiplier(Multiplier { a: f(c.a), b: f(c.b) }),
             Block::Divider(c) => Block::Divider(Divider { numerator: f(c.numerator), denominator: f(c.denominator) }),
             Block::Function(c) => Block::Function(FunctionGenerator { input: f(c.input), function: c.function }),
             Block::Limiter(c) => Block::Limiter(Limiter { input: f(c.input), lo: c.lo, hi: c.hi }),
-            Block::DeadZone(c) => Block::DeadZone(DeadZone { input: f(c.input), width: c.width }),
+            Block::DeadZone(c) => Block::DeadZone(DeadZone { input: f(c.input), width: c.width, bias: c.bias.map(|(a, b)| (f(a), f(b))) }),
             Block::Comparator(c) => Block::Comparator(Comparator { inputs: c.inputs.into_iter().map(f).collect(), slot: c.slot }),
             Block::Switch(c) => Block::Switch(Switch { control: f(c.control), positive: f(c.positive), negative: c.negative.map(&mut *f) }),
             Block::SinCos(c) => Block::SinCos(SinCos { input: f(c.input), full_scale_deg: c.full_scale_deg, cosine: c.cosine }),
@@ -150,7 +154,7 @@ pub const KINDS: &[Kind] = &[
     Kind { name: "constant", summary: "reference voltage: a fixed machine-unit value", build: constant::build },
     Kind { name: "command", summary: "a run input or inline steps/ramp, divided by its full scale", build: command::build },
     Kind { name: "pot", summary: "coefficient potentiometer: a·u, a ∈ [0, 1]", build: potentiometer::build },
-    Kind { name: "summer", summary: "inverting summer: −Σ gᵢ·uᵢ", build: summer::build },
+    Kind { name: "summer", summary: "inverting summer: −Σ gᵢ·uᵢ (optionally a feedback pot and a feedback limiter)", build: summer::build },
     Kind { name: "inverter", summary: "inverter: −u", build: summer::build_inverter },
     Kind { name: "integrator", summary: "inverting integrator, optionally limited: −(IC + ∫Σ gᵢ·uᵢ dt)", build: integrator::build },
     Kind { name: "multiplier", summary: "x·y", build: multiplier::build },

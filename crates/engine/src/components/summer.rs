@@ -1,18 +1,53 @@
 //! Summer: `y = −Σ gᵢ·uᵢ` (inverting, as real summing amplifiers are). Input gains are per
 //! input, usually 1 or 10. An inverter is a summer with one gain-1 input: `y = −u`.
+//!
+//! Two options of the patch board:
+//! - `feedback: POT` — a pot `a` in the feedback path instead of the resistor: `y = −Σ gᵢ·uᵢ / a`
+//!   (the "simulation technique" of pot 3: gain 100 from gain-10 inputs). The pot takes the
+//!   summer's output as its input.
+//! - `limits: [lo, hi]` — a feedback limiter: the output is held within [lo, hi] and never
+//!   overloads (the flapper's ±x_max).
 
-use super::Block;
+use super::{sum, Block, Term};
 use crate::build::{Ctx, Input};
+use patchboard_patch::Location;
 
 #[derive(Debug, Clone, PartialEq)]
 pub struct Summer<S> {
     pub inputs: Vec<S>,
+    /// 1, or 1/a with a feedback pot of setting a.
+    pub scale: f64,
+    pub limits: Option<(f64, f64)>,
+    /// The feedback pot's id, resolved when the machine is built.
+    pub feedback: Option<(String, Location)>,
+}
+
+impl Summer<Term> {
+    #[inline(always)]
+    pub fn eval(&self, v: &[f64]) -> f64 {
+        let y = -self.scale * sum(&self.inputs, v);
+        match self.limits {
+            Some((lo, hi)) => y.clamp(lo, hi),
+            None => y,
+        }
+    }
 }
 
 pub fn build(ctx: &mut Ctx) -> Option<Block<Input>> {
-    ctx.keys(&["input", "inputs", "description"]);
+    ctx.keys(&["input", "inputs", "feedback", "limits", "description"]);
     let inputs = ctx.inputs(1);
-    (!inputs.is_empty()).then_some(Block::Summer(Summer { inputs }))
+    let feedback = ctx.field("feedback").map(|n| (n.as_str().unwrap_or_default().to_string(), n.location.clone()));
+    let limits = match ctx.numbers("limits") {
+        Some(l) if l.len() == 2 && l[0] < l[1] && l[0] >= -1.0 && l[1] <= 1.0 => Some((l[0], l[1])),
+        Some(_) => {
+            let at = ctx.field("limits").cloned();
+            ctx.error(at.as_ref(), "`limits` must be [lo, hi] with −1 ≤ lo < hi ≤ 1", Some("a feedback limiter bounds the output within full scale".into()));
+            return None;
+        }
+        None if ctx.field("limits").is_some() => return None,
+        None => None,
+    };
+    (!inputs.is_empty()).then_some(Block::Summer(Summer { inputs, scale: 1.0, limits, feedback }))
 }
 
 pub fn build_inverter(ctx: &mut Ctx) -> Option<Block<Input>> {
@@ -24,5 +59,5 @@ pub fn build_inverter(ctx: &mut Ctx) -> Option<Block<Input>> {
         }
         return None;
     }
-    Some(Block::Summer(Summer { inputs }))
+    Some(Block::Summer(Summer { inputs, scale: 1.0, limits: None, feedback: None }))
 }
