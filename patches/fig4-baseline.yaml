@@ -91,7 +91,7 @@ components:
   pot31:   {kind: pot, input: pot_v, setting: 0.3370, expression: T_Hmax/(10*T_Fmax)}
 
   # ---- the driving torque T_d = T_P + T_H (in T_Fmax) ----------------------------------------
-  sum_td:  {kind: summer, inputs: [pot32*10, pot31*10], description: "−T_d/T_Fmax"}
+  sum_td:  {kind: summer, inputs: [pot32*10, pot31*10], description: "−T_d/T_Fmax (the torques a modification adds come in here)"}
   inv_td:  {kind: inverter, input: sum_td, description: "T_d/T_Fmax"}
   # ---- eq. 10: static friction, T_s = C_D·R·√[(W + K9|θ|)² + (K11|θ| + A|P_L|)²] + K10 -----
   abs_th:  {kind: function, function: abs, input: int_theta, description: "|θn|"}
@@ -130,7 +130,7 @@ components:
   # ---- eq. 8: θ̈ = (T_P + T_H + T_F)/I, with T_c = (pot26/pot25)·T_s while sliding -----------
   pot25:   {kind: pot, input: sw_g, setting: 0.1282, expression: T_Fmax/(100*I*theta_dot_max)}
   pot26:   {kind: pot, input: sw_h, setting: 0.1269, expression: k_c*T_Fmax/(100*I*theta_dot_max)}
-  sum_acc: {kind: summer, inputs: [pot25*10, pot26*10], description: "−θ̈/(10·θ̇max) (the torques a mod adds come in here)"}
+  sum_acc: {kind: summer, inputs: [pot25*10, pot26*10], description: "−θ̈/(10·θ̇max)"}
 pens:
   - {id: theta,     label: θ,   signal: int_theta, full_scale: 35,     unit: deg,    invert: true}
   - {id: theta_dot, label: θ̇,  signal: int25,     full_scale: 10,     unit: deg/s}

@@ -1,1 +1,4 @@
+//! patchboard's tests: the examples of what it does.
 
+mod support;
+mod thesis;

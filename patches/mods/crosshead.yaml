@@ -8,5 +8,6 @@ description: |
 source: Wessman 1972, crosshead damping section and Figure 14
 add:
   pot33: {kind: pot, input: inv25, setting: 0.00412, note: "the thesis's equivalent of T_CH = 7.48·10³·ẏ"}
+  scale33: {kind: pot, input: pot33, setting: 0.7804, expression: "100*I*theta_dot_max/(10*T_Fmax)", description: "torque units: pot33·100·I·θ̇max is in-lbf, into T_d in units of T_Fmax"}
 connect:
-  sum_acc: [pot33*10]
+  sum_td: [scale33*10]   # into T_d: the friction logic sees the added torque (eq. 9)

@@ -17,5 +17,6 @@ parameters:
   dMHS_max:  {value: "n_rudders*(pi/8)*(rho/g_c)*chord^3*span*V0*(theta_dot_max*pi/180)*12", unit: in-lbf, description: "(ΔM_H·S)max at V0 and θ̇max, both rudders"}
 add:
   pot33: {kind: pot, input: inv25, expression: dMHS_max*speed_ratio/(100*I*theta_dot_max), published: 0.1259}
+  scale33: {kind: pot, input: pot33, setting: 0.7804, expression: "100*I*theta_dot_max/(10*T_Fmax)", description: "torque units: pot33·100·I·θ̇max is in-lbf, into T_d in units of T_Fmax"}
 connect:
-  sum_acc: [pot33*10]
+  sum_td: [scale33*10]   # into T_d: the friction logic sees the added torque (eq. 9)

@@ -10,5 +10,6 @@ inputs:
   a33: {default: 0.12, description: "pot 33 setting (0.005 for Figure 11, 0.12 for Figure 12)"}
 add:
   pot33: {kind: pot, input: inv25, expression: a33, description: "T_D/(100·I·θ̇max) per θ̇n"}
+  scale33: {kind: pot, input: pot33, setting: 0.7804, expression: "100*I*theta_dot_max/(10*T_Fmax)", description: "torque units: pot33·100·I·θ̇max is in-lbf, into T_d in units of T_Fmax"}
 connect:
-  sum_acc: [pot33*10]
+  sum_td: [scale33*10]   # into T_d: the friction logic sees the added torque (eq. 9)

@@ -11,5 +11,6 @@ parameters:
 add:
   sq_w:  {kind: function, function: x_abs_x, input: inv25, description: −θ̇n·|θ̇n|}
   pot34: {kind: pot, input: sq_w, setting: 0.000968, expression: T_Rmax/(100*I*theta_dot_max)}
+  scale34: {kind: pot, input: pot34, setting: 0.7804, expression: "100*I*theta_dot_max/(10*T_Fmax)", description: "torque units: pot34·100·I·θ̇max is in-lbf, into T_d in units of T_Fmax"}
 connect:
-  sum_acc: [pot34*10]
+  sum_td: [scale34*10]   # into T_d: the friction logic sees the added torque (eq. 9)

@@ -16,6 +16,8 @@ pub enum Command {
     Run(RunArgs),
     /// Validate a patch and print the compiled evaluation order.
     Check(PatchArgs),
+    /// Check every pot's setting against its expression and the published table.
+    Pots(PotsArgs),
     /// List every component kind.
     Kinds,
 }
@@ -83,4 +85,16 @@ pub struct RunArgs {
     pub plot: Option<PathBuf>,
     #[arg(long, value_enum, default_value_t = Layout::Overlay)]
     pub layout: Layout,
+}
+
+#[derive(Debug, Args)]
+pub struct PotsArgs {
+    #[command(flatten)]
+    pub patch: PatchArgs,
+    /// The published pot table (default: table2.yaml beside the patch, if there is one).
+    #[arg(long, value_name = "FILE")]
+    pub table: Option<PathBuf>,
+    /// Print a JSON array of {pot, expression, computed, setting, published, status, …}.
+    #[arg(long)]
+    pub json: bool,
 }

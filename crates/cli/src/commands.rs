@@ -1,16 +1,18 @@
 //! Each subcommand: load, call the libraries, print.
 
-use crate::args::{Cli, Command, MethodArg, PatchArgs, Pots, RunArgs};
+use crate::args::{Cli, Command, MethodArg, PatchArgs, Pots, PotsArgs, RunArgs};
 use crate::{charts, output, Exit};
 use anyhow::Context;
 use patchboard_engine::components::KINDS;
 use patchboard_engine::{BuildOptions, Machine, Method, PotMode, Run, RunConfig};
+use patchboard_patch::potcheck::{self, PotTable};
 use patchboard_patch::Patch;
 
 pub fn dispatch(cli: Cli) -> anyhow::Result<u8> {
     match cli.command {
         Command::Run(a) => run(&a),
         Command::Check(a) => check(&a),
+        Command::Pots(a) => pots(&a),
         Command::Kinds => {
             for k in KINDS {
                 println!("{:<12} {}", k.name, k.summary);
@@ -153,4 +155,46 @@ fn summary(patch: &Patch, machine: &Machine, cfg: &RunConfig, r: &Run) {
             println!("  halted at t = {:.4} s on overload", r.simulated);
         }
     }
+}
+
+fn pots(a: &PotsArgs) -> anyhow::Result<u8> {
+    let patch = load_patch(&a.patch)?;
+    let beside = a.patch.patch.parent().map(|d| d.join("table2.yaml")).filter(|p| p.exists());
+    let table = match a.table.clone().or(beside) {
+        Some(path) => Some(PotTable::load(&path).map_err(|d| {
+            eprintln!("{d}");
+            Exit(2)
+        })?),
+        None => None,
+    };
+    let tol = table.as_ref().map_or(5e-4, |t| t.tolerance);
+    let rows = potcheck::check(&patch, table.as_ref(), tol);
+    if a.json {
+        println!("{}", serde_json::to_string_pretty(&rows)?);
+    } else {
+        let f = |v: Option<f64>| v.map_or("—".to_string(), |v| format!("{v:.4}"));
+        println!("{}: pot settings against their expressions (Table I) and the published table", describe(&patch));
+        println!("tolerance ±{tol} (agreement of setting, computed and published values)\n");
+        println!("{:<7} {:<58} {:>9} {:>9} {:>9}  status", "pot", "expression", "computed", "setting", "published");
+        for r in &rows {
+            println!(
+                "{:<7} {:<58} {:>9} {:>9} {:>9}  {}",
+                r.pot,
+                r.expression.as_deref().unwrap_or("—"),
+                f(r.computed),
+                f(r.setting),
+                f(r.published),
+                match r.difference {
+                    Some(d) => format!("off by {d:+.4}"),
+                    None => r.status.clone(),
+                }
+            );
+            if let Some(reason) = r.reason.as_ref().filter(|_| !r.ok()) {
+                println!("        ↳ {reason}");
+            }
+        }
+        let bad = rows.iter().filter(|r| !r.ok()).count();
+        println!("\n{} pots, {} ok, {} out of tolerance", rows.len(), rows.len() - bad, bad);
+    }
+    Ok(if rows.iter().all(|r| r.ok()) { 0 } else { 1 })
 }

@@ -21,6 +21,7 @@ pub mod fields;
 mod modfile;
 pub mod params;
 pub mod patch;
+pub mod potcheck;
 pub mod signal;
 pub mod yaml;
 
