@@ -1,4 +1,8 @@
 //! patchboard's tests: the examples of what it does.
 
+mod cli;
+mod engine;
+mod errors;
+mod robust;
 mod support;
 mod thesis;

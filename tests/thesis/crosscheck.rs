@@ -3,9 +3,9 @@
 //! over 10 s: 35° and 10° orders, V/V0 = 1, 0.6, 0.25, with and without each modification.
 //! This is what proves the reconstructed wiring.
 
-use super::reference::{Gear, Mods};
 use crate::support::{patches, run_patch};
 use patchboard_engine::PotMode;
+use patchboard_thesis::reference::{Gear, Mods};
 
 const I: f64 = 9100.0;
 
@@ -17,20 +17,47 @@ struct Case {
 
 const CASES: &[Case] = &[
     Case { mods: &[], sets: &[], reference: |_| Mods::default() },
-    Case { mods: &["mods/fig10-viscous-damping.yaml"], sets: &[("a33", "0.12")], reference: |_| Mods { damping: 100.0 * I * 0.12, ..Mods::default() } },
-    Case { mods: &["mods/fig10-viscous-damping.yaml"], sets: &[("a33", "0.005")], reference: |_| Mods { damping: 100.0 * I * 0.005, ..Mods::default() } },
+    Case {
+        mods: &["mods/fig10-viscous-damping.yaml"],
+        sets: &[("a33", "0.12")],
+        reference: |_| Mods { damping: 100.0 * I * 0.12, ..Mods::default() },
+    },
+    Case {
+        mods: &["mods/fig10-viscous-damping.yaml"],
+        sets: &[("a33", "0.005")],
+        reference: |_| Mods { damping: 100.0 * I * 0.005, ..Mods::default() },
+    },
     Case {
         mods: &["mods/fig10-moving-stream.yaml"],
         sets: &[],
         // Eq. 41 for two flat-plate rudders, C = S = 10 ft, ρ = 64 lbm/ft³, V = speed·35 ft/s, in in-lbf per deg/s.
         reference: |v| {
-            let c = 2.0 * std::f64::consts::PI / 8.0 * (64.0 / 32.174) * 1000.0 * 10.0 * 35.0 * v * (std::f64::consts::PI / 180.0) * 12.0;
+            let c = 2.0 * std::f64::consts::PI / 8.0
+                * (64.0 / 32.174)
+                * 1000.0
+                * 10.0
+                * 35.0
+                * v
+                * (std::f64::consts::PI / 180.0)
+                * 12.0;
             Mods { damping: c, ..Mods::default() }
         },
     },
-    Case { mods: &["mods/fig16-still-water-drag.yaml"], sets: &[], reference: |_| Mods { drag: 88.0, ..Mods::default() } },
-    Case { mods: &["mods/crosshead.yaml"], sets: &[], reference: |_| Mods { damping: 100.0 * I * 0.00412, ..Mods::default() } },
-    Case { mods: &["mods/frictionless.yaml"], sets: &[], reference: |_| Mods { frictionless: true, ..Mods::default() } },
+    Case {
+        mods: &["mods/fig16-still-water-drag.yaml"],
+        sets: &[],
+        reference: |_| Mods { drag: 88.0, ..Mods::default() },
+    },
+    Case {
+        mods: &["mods/crosshead.yaml"],
+        sets: &[],
+        reference: |_| Mods { damping: 100.0 * I * 0.00412, ..Mods::default() },
+    },
+    Case {
+        mods: &["mods/frictionless.yaml"],
+        sets: &[],
+        reference: |_| Mods { frictionless: true, ..Mods::default() },
+    },
 ];
 
 /// Largest error on each channel, in fractions of its full scale.
@@ -72,8 +99,15 @@ fn figure4_patch_reproduces_equations_1_to_13() {
                 report.push_str(&format!(
                     "{}{:<40} {order:>4}° V/V0={speed:<4}  θ {:.1e}  θ̇ {:.1e}  P_L {:.1e}  z {:.1e}\n",
                     if bad { "FAIL " } else { "     " },
-                    if case.mods.is_empty() { "baseline".to_string() } else { format!("{} {:?}", case.mods.join("+"), case.sets) },
-                    w[0], w[1], w[2], w[3]
+                    if case.mods.is_empty() {
+                        "baseline".to_string()
+                    } else {
+                        format!("{} {:?}", case.mods.join("+"), case.sets)
+                    },
+                    w[0],
+                    w[1],
+                    w[2],
+                    w[3]
                 ));
             }
         }

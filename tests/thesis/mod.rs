@@ -2,4 +2,3 @@
 
 mod crosscheck;
 mod pots;
-mod reference;

@@ -73,7 +73,13 @@ fn describe(patch: &Patch) -> String {
 fn check(a: &PatchArgs) -> anyhow::Result<u8> {
     let patch = load_patch(a)?;
     let machine = build_machine(&patch, a)?;
-    println!("{}: {} components, {} integrators — ok", describe(&patch), machine.component_count(), machine.program().state_count());
+    println!(
+        "{}: {} components, {} integrators — ok; one evaluation computes {} blocks (pots and unit inverters folded into gains)",
+        describe(&patch),
+        machine.component_count(),
+        machine.program().state_count(),
+        machine.program().op_count()
+    );
     println!("evaluation order (integrators are states, updated last):");
     for (i, (id, kind)) in machine.order().enumerate() {
         println!("{:>4}  {id:<14} {kind}", i + 1);
@@ -102,6 +108,10 @@ fn run(a: &RunArgs) -> anyhow::Result<u8> {
         halt_on_overload: a.halt_on_overload,
         ..defaults
     };
+    if let Err(e) = cfg.validate() {
+        eprintln!("error: {e}");
+        return Err(Exit(2).into());
+    }
     let result = machine.run(&cfg).context("the run failed")?;
     summary(&patch, &machine, &cfg, &result);
     if let Some(path) = &a.csv {
@@ -110,7 +120,11 @@ fn run(a: &RunArgs) -> anyhow::Result<u8> {
     }
     if let Some(path) = &a.plot {
         let chart = charts::recording_chart(&result.recording, &describe(&patch), a.layout);
-        chart.write_png(path, 1400, if a.layout == crate::args::Layout::Strips { 260 * result.recording.pens.len().max(1) as u32 } else { 700 })?;
+        chart.write_png(
+            path,
+            1400,
+            if a.layout == crate::args::Layout::Strips { 260 * result.recording.pens.len().max(1) as u32 } else { 700 },
+        )?;
         println!("wrote {}", path.display());
     }
     Ok(if result.halted && !result.overloads.is_empty() && a.halt_on_overload { 3 } else { 0 })
@@ -130,7 +144,7 @@ fn summary(patch: &Patch, machine: &Machine, cfg: &RunConfig, r: &Run) {
         },
         r.steps,
         match cfg.method {
-            Method::Dopri => format!(", {} rejected, {} events located", r.rejected, r.events),
+            Method::Dopri => format!(", {} rejected, {} mode changes located", r.rejected, r.events.len()),
             Method::Rk4 => String::new(),
         }
     );
@@ -139,13 +153,23 @@ fn summary(patch: &Patch, machine: &Machine, cfg: &RunConfig, r: &Run) {
         let p = &rec.pens[i];
         let v = rec.physical(i);
         let (lo, hi) = v.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| (a.min(x), b.max(x)));
-        println!("  pen {:<10} {:>12.4} … {:<12.4} {:<8} final {:.4}", p.id, lo, hi, p.unit, v.last().copied().unwrap_or(f64::NAN));
+        println!(
+            "  pen {:<10} {:>12.4} … {:<12.4} {:<8} final {:.4}",
+            p.id,
+            lo,
+            hi,
+            p.unit,
+            v.last().copied().unwrap_or(f64::NAN)
+        );
     }
     if r.overloads.is_empty() {
         println!("  overloads: none");
     } else {
-        for o in &r.overloads {
+        for o in r.overloads.iter().take(8) {
             println!("  {o}");
+        }
+        if r.overloads.len() > 8 {
+            println!("  … and {} more amplifiers overloaded", r.overloads.len() - 8);
         }
     }
     if r.halted {

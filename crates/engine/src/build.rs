@@ -141,7 +141,11 @@ impl Ctx<'_> {
             },
             None => {
                 let kind = self.component.kind.clone();
-                self.error(None, format!("required input `{key}` of this `{kind}` is unconnected"), Some(format!("add `{key}: ID`")));
+                self.error(
+                    None,
+                    format!("required input `{key}` of this `{kind}` is unconnected"),
+                    Some(format!("add `{key}: ID`")),
+                );
                 None
             }
         }

@@ -34,5 +34,5 @@ pub use build::{Input, PotMode};
 pub use config::{Method, RunConfig, RunError};
 pub use machine::{BuildOptions, Machine};
 pub use overload::Overload;
-pub use program::{Modes, Program};
-pub use recorder::{Recording, Run};
+pub use program::{Mode, Modes, Program};
+pub use recorder::{Event, Recording, Run};

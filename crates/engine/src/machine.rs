@@ -52,12 +52,16 @@ impl Machine {
             blocks.push((kind.build)(&mut ctx));
         }
 
-        let index: HashMap<&str, u32> = patch.components.iter().enumerate().map(|(i, c)| (c.id.as_str(), i as u32)).collect();
+        let index: HashMap<&str, u32> =
+            patch.components.iter().enumerate().map(|(i, c)| (c.id.as_str(), i as u32)).collect();
         link_feedback_pots(patch, &mut blocks, &index, &mut diags);
         let ids = || patch.components.iter().map(|c| c.id.as_str());
         let unknown = |input: &Input, owner: &str, diags: &mut Diagnostics| {
-            let mut d = Diagnostic::new(input.location.clone(), format!("input `{}` names no component of the patch", input.source))
-                .component(owner);
+            let mut d = Diagnostic::new(
+                input.location.clone(),
+                format!("input `{}` names no component of the patch", input.source),
+            )
+            .component(owner);
             if let Some(s) = closest(&input.source, ids()) {
                 d = d.help(format!("did you mean `{s}`?"));
             }
@@ -75,7 +79,10 @@ impl Machine {
             match index.get(pen.signal.as_str()) {
                 Some(&i) => pens.push((pen.clone(), i)),
                 None => {
-                    let mut d = Diagnostic::new(pen.location.clone(), format!("pen `{}` records `{}`, which is no component of the patch", pen.id, pen.signal));
+                    let mut d = Diagnostic::new(
+                        pen.location.clone(),
+                        format!("pen `{}` records `{}`, which is no component of the patch", pen.id, pen.signal),
+                    );
                     if let Some(s) = closest(&pen.signal, ids()) {
                         d = d.help(format!("did you mean `{s}`?"));
                     }
@@ -86,7 +93,8 @@ impl Machine {
         if !diags.is_empty() {
             return Err(diags.into_result(()).unwrap_err());
         }
-        let blocks: Vec<Block<Input>> = blocks.into_iter().map(|b| b.expect("no diagnostics, so every block was built")).collect();
+        let blocks: Vec<Block<Input>> =
+            blocks.into_iter().map(|b| b.expect("no diagnostics, so every block was built")).collect();
         let order = evaluation_order(patch, &blocks, &index).map_err(Diagnostics::from)?;
 
         let settings = patch
@@ -98,7 +106,8 @@ impl Machine {
                 _ => None,
             })
             .collect();
-        let program = lower(patch, blocks, &order, &index);
+        let keep: Vec<u32> = pens.iter().map(|(_, s)| *s).collect();
+        let program = lower(patch, blocks, &order, &index, &keep);
         let mut full_order = order;
         full_order.extend(program.states.iter().map(|(dst, _)| *dst));
         Ok(Machine {
@@ -146,15 +155,24 @@ impl Machine {
 
 /// A summer with `feedback: POT` divides by that pot's setting; the pot must take the
 /// summer's output as its input, as it does on the board.
-fn link_feedback_pots(patch: &Patch, blocks: &mut [Option<Block<Input>>], index: &HashMap<&str, u32>, diags: &mut Diagnostics) {
+fn link_feedback_pots(
+    patch: &Patch,
+    blocks: &mut [Option<Block<Input>>],
+    index: &HashMap<&str, u32>,
+    diags: &mut Diagnostics,
+) {
     for i in 0..blocks.len() {
         let Some(Block::Summer(s)) = &blocks[i] else { continue };
         let Some((pot, at)) = s.feedback.clone() else { continue };
         let me = &patch.components[i].id;
         let setting = match index.get(pot.as_str()).and_then(|&j| blocks[j as usize].as_ref()) {
             Some(Block::Potentiometer(p)) if p.input.source == *me && p.setting > 0.0 => Ok(p.setting),
-            Some(Block::Potentiometer(p)) if p.input.source != *me => Err(format!("feedback pot `{pot}` takes its input from `{}`, not from this summer", p.input.source)),
-            Some(Block::Potentiometer(_)) => Err(format!("feedback pot `{pot}` is set to 0: the amplifier would have no feedback")),
+            Some(Block::Potentiometer(p)) if p.input.source != *me => {
+                Err(format!("feedback pot `{pot}` takes its input from `{}`, not from this summer", p.input.source))
+            }
+            Some(Block::Potentiometer(_)) => {
+                Err(format!("feedback pot `{pot}` is set to 0: the amplifier would have no feedback"))
+            }
             Some(_) => Err(format!("feedback `{pot}` is not a pot")),
             None if index.contains_key(pot.as_str()) => continue,
             None => Err(format!("feedback pot `{pot}` names no component of the patch")),
@@ -166,7 +184,9 @@ fn link_feedback_pots(patch: &Patch, blocks: &mut [Option<Block<Input>>], index:
                 }
             }
             Err(m) => diags.push(
-                Diagnostic::new(at, m).component(me).help(format!("patch the pot as `{pot}: {{kind: pot, input: {me}, setting: …}}`")),
+                Diagnostic::new(at, m)
+                    .component(me)
+                    .help(format!("patch the pot as `{pot}: {{kind: pot, input: {me}, setting: …}}`")),
             ),
         }
     }
@@ -174,7 +194,11 @@ fn link_feedback_pots(patch: &Patch, blocks: &mut [Option<Block<Input>>], index:
 
 /// Topological order of the blocks whose outputs follow their inputs at once; a cycle among
 /// them is an algebraic loop, reported with every component on it.
-fn evaluation_order(patch: &Patch, blocks: &[Block<Input>], index: &HashMap<&str, u32>) -> Result<Vec<u32>, Diagnostic> {
+fn evaluation_order(
+    patch: &Patch,
+    blocks: &[Block<Input>],
+    index: &HashMap<&str, u32>,
+) -> Result<Vec<u32>, Diagnostic> {
     let mut g: DiGraph<u32, ()> = DiGraph::with_capacity(blocks.len(), blocks.len() * 2);
     let nodes: Vec<NodeIndex> = (0..blocks.len() as u32).map(|i| g.add_node(i)).collect();
     for (i, b) in blocks.iter().enumerate() {
@@ -196,21 +220,71 @@ fn evaluation_order(patch: &Patch, blocks: &[Block<Input>], index: &HashMap<&str
             let mut names: Vec<&str> = scc.iter().map(|n| patch.components[g[*n] as usize].id.as_str()).collect();
             names.sort_unstable();
             let first = &patch.components[at as usize];
-            Err(Diagnostic::new(first.location.clone(), format!("algebraic loop with no integrator in it: {}", names.join(" → ")))
-                .component(&first.id)
-                .help("every feedback loop on the patch board must pass through an integrator (or a sample-hold)"))
+            Err(Diagnostic::new(
+                first.location.clone(),
+                format!("algebraic loop with no integrator in it: {}", names.join(" → ")),
+            )
+            .component(&first.id)
+            .help("every feedback loop on the patch board must pass through an integrator (or a sample-hold)"))
         }
     }
 }
 
-/// Replaces ids by signal indices and lays the blocks out flat.
-fn lower(patch: &Patch, blocks: Vec<Block<Input>>, order: &[u32], index: &HashMap<&str, u32>) -> Program {
+/// A pot or a unit inverter is linear, so each input it feeds can read its source directly
+/// with the gain multiplied: `Term { src: pot, gain: g }` becomes `Term { src: u, gain: g·a }`.
+/// What a pen records stays computed; nothing else observes these signals (a pot cannot
+/// overload, and a unit inverter overloads exactly when its input does).
+fn folding(blocks: &[Block<Term>], keep: &[u32]) -> Vec<Option<Term>> {
+    let mut alias: Vec<Option<Term>> = blocks
+        .iter()
+        .enumerate()
+        .map(|(i, b)| match b {
+            _ if keep.contains(&(i as u32)) => None,
+            Block::Potentiometer(p) => Some(Term { src: p.input.src, gain: p.input.gain * p.setting }),
+            Block::Summer(s)
+                if s.inputs.len() == 1 && s.scale == 1.0 && s.limits.is_none() && s.inputs[0].gain.abs() == 1.0 =>
+            {
+                Some(Term { src: s.inputs[0].src, gain: -s.inputs[0].gain })
+            }
+            _ => None,
+        })
+        .collect();
+    // Resolve chains (pot → pot → inverter …); the graph is acyclic among these.
+    for i in 0..alias.len() {
+        let mut guard = 0;
+        while let Some(t) = alias[i] {
+            match alias[t.src as usize] {
+                Some(next) if guard < alias.len() => {
+                    alias[i] = Some(Term { src: next.src, gain: t.gain * next.gain });
+                    guard += 1;
+                }
+                _ => break,
+            }
+        }
+    }
+    alias
+}
+
+/// Replaces ids by signal indices, folds pots and inverters into gains, and lays the
+/// blocks out flat.
+fn lower(patch: &Patch, blocks: Vec<Block<Input>>, order: &[u32], index: &HashMap<&str, u32>, keep: &[u32]) -> Program {
     let mut resolve = |i: Input| Term { src: index[i.source.as_str()], gain: i.gain };
-    let mut compiled: Vec<Option<Block<Term>>> = blocks.into_iter().map(|b| Some(b.map(&mut resolve))).collect();
+    let compiled: Vec<Block<Term>> = blocks.into_iter().map(|b| b.map(&mut resolve)).collect();
+    let alias = folding(&compiled, keep);
+    let mut fold = |t: Term| match alias[t.src as usize] {
+        Some(a) => Term { src: a.src, gain: t.gain * a.gain },
+        None => t,
+    };
+    let mut compiled: Vec<Option<Block<Term>>> = compiled
+        .into_iter()
+        .enumerate()
+        .map(|(i, b)| if alias[i].is_some() { None } else { Some(b.map(&mut fold)) })
+        .collect();
     let mut program = Program {
         ops: Vec::with_capacity(order.len()),
         states: Vec::new(),
         comparators: 0,
+        comparator_signals: Vec::new(),
         holds: Vec::new(),
         signals: compiled.len(),
         amplifiers: Vec::new(),
@@ -226,11 +300,12 @@ fn lower(patch: &Patch, blocks: Vec<Block<Input>>, order: &[u32], index: &HashMa
         }
     }
     for &i in order {
-        let mut b = compiled[i as usize].take().expect("each block is placed once");
+        let Some(mut b) = compiled[i as usize].take() else { continue }; // folded away
         match &mut b {
             Block::Comparator(c) => {
                 c.slot = program.comparators as u32;
                 program.comparators += 1;
+                program.comparator_signals.push(i);
             }
             Block::TrackHold(h) => {
                 h.slot = program.holds.len() as u32;

@@ -15,6 +15,16 @@ pub struct Modes {
     pub stops: Vec<i8>,
 }
 
+/// How an evaluation treats the modes.
+#[derive(Debug, Clone, Copy)]
+pub enum Mode<'a> {
+    /// Comparators decide from their inputs at every evaluation (as the machine and fixed-step
+    /// RK4 do); integrator stops are those given, decided at the start of the step.
+    Live(&'a [i8]),
+    /// Every mode held as given (the adaptive method, which locates their changes).
+    Frozen(&'a Modes),
+}
+
 /// A discrete value a hold block carries from step to step.
 #[derive(Debug, Clone, PartialEq)]
 pub(crate) enum Hold {
@@ -29,6 +39,8 @@ pub struct Program {
     /// Integrators: the signal each drives, and its inputs.
     pub(crate) states: Vec<(u32, Integrator<Term>)>,
     pub(crate) comparators: usize,
+    /// The signal of each comparator, by mode slot.
+    pub(crate) comparator_signals: Vec<u32>,
     pub(crate) holds: Vec<Hold>,
     /// Signal count (one per component).
     pub(crate) signals: usize,
@@ -57,7 +69,18 @@ impl Program {
     /// Fills `v` (signals) and `dx` (state rates in machine time) at machine time `t`.
     /// `piece_at` names the piece of each command function the step lies on.
     #[inline]
-    pub fn eval(&self, t: f64, piece_at: f64, x: &[f64], v: &mut [f64], dx: &mut [f64], frozen: Option<&Modes>, held: &[f64]) {
+    #[allow(clippy::too_many_arguments)] // the hot kernel: flat buffers, no packing per call
+    pub fn eval(&self, t: f64, piece_at: f64, x: &[f64], v: &mut [f64], dx: &mut [f64], mode: Mode<'_>, held: &[f64]) {
+        assert!(
+            v.len() == self.signals
+                && x.len() == self.states.len()
+                && dx.len() == x.len()
+                && held.len() == self.holds.len(),
+            "buffers sized for another program"
+        );
+        if let Mode::Live(s) = mode {
+            assert!(s.len() == self.states.len());
+        }
         for (k, (dst, _)) in self.states.iter().enumerate() {
             v[*dst as usize] = x[k];
         }
@@ -73,9 +96,9 @@ impl Program {
                 Block::Function(f) => f.eval(v),
                 Block::Limiter(l) => l.eval(v),
                 Block::DeadZone(d) => d.eval(v),
-                Block::Comparator(c) => match frozen {
-                    Some(m) => m.comparators[c.slot as usize],
-                    None => c.decide(v),
+                Block::Comparator(c) => match mode {
+                    Mode::Frozen(m) => m.comparators[c.slot as usize],
+                    Mode::Live(_) => c.decide(v),
                 },
                 Block::Switch(s) => s.eval(v),
                 Block::SinCos(s) => s.eval(v),
@@ -85,17 +108,28 @@ impl Program {
             };
             v[*dst as usize] = y;
         }
+        let stops = match mode {
+            Mode::Frozen(m) => &m.stops[..],
+            Mode::Live(s) => s,
+        };
         for (k, (_, integ)) in self.states.iter().enumerate() {
-            dx[k] = match frozen {
-                Some(m) if m.stops[k] != 0 => 0.0,
-                Some(_) => integ.raw_rate(v),
-                None => integ.rate(x[k], v),
-            };
+            dx[k] = if stops[k] != 0 { 0.0 } else { integ.raw_rate(v) };
+        }
+    }
+
+    /// Decides, at the start of a step, which integrators rest on a stop, and zeroes their
+    /// rates in `dx` (the rates of an evaluation with the previous stops).
+    pub fn decide_stops(&self, x: &[f64], v: &[f64], stops: &mut [i8], dx: &mut [f64]) {
+        for (k, (_, integ)) in self.states.iter().enumerate() {
+            let raw = integ.raw_rate(v);
+            stops[k] = integ.stop(x[k], raw);
+            dx[k] = if stops[k] != 0 { 0.0 } else { raw };
         }
     }
 
     /// The modes the signals in `v` (and states `x`) call for now.
     pub fn live_modes(&self, x: &[f64], v: &[f64], out: &mut Modes) {
+        assert!(v.len() == self.signals && x.len() == self.states.len(), "buffers sized for another program");
         out.comparators.resize(self.comparators, 0.0);
         out.stops.resize(self.states.len(), 0);
         for (_, op) in &self.ops {
@@ -118,6 +152,7 @@ impl Program {
     /// Updates the held values after an accepted step ending at machine time `t`; true when a
     /// held value changed (the signals must then be evaluated again).
     pub(crate) fn update_holds(&self, t: f64, v: &[f64], held: &mut [f64], first: bool) -> bool {
+        assert!(v.len() == self.signals && held.len() == self.holds.len());
         let mut changed = false;
         let tp = t / self.time_scale;
         for (k, h) in self.holds.iter().enumerate() {
@@ -147,5 +182,12 @@ impl Program {
             Hold::Sample { period, .. } => Some(*period),
             Hold::Track { .. } => None,
         })
+    }
+}
+
+impl Program {
+    /// How many blocks one evaluation computes (after folding pots and inverters).
+    pub fn op_count(&self) -> usize {
+        self.ops.len()
     }
 }

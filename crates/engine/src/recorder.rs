@@ -69,7 +69,17 @@ pub struct Run {
     pub simulated: f64,
     pub steps: usize,
     pub rejected: usize,
-    /// Comparator flips and stop contacts located (adaptive method).
-    pub events: usize,
+    /// Comparator flips and stop contacts located by the adaptive method, in time order.
+    pub events: Vec<Event>,
     pub halted: bool,
+}
+
+/// A located change of mode: a comparator flipped, or an integrator reached or left a stop.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Event {
+    /// Problem time, s.
+    pub t: f64,
+    pub component: String,
+    /// The comparator's new output (±1) or the stop now held (−1 low, 0 free, +1 high).
+    pub value: f64,
 }

@@ -3,8 +3,8 @@
 use crate::config::{Method, RunConfig, RunError};
 use crate::machine::Machine;
 use crate::overload::Lamps;
-use crate::program::{Modes, Program};
-use crate::recorder::{Recording, Run};
+use crate::program::{Mode, Modes, Program};
+use crate::recorder::{Event, Recording, Run};
 use crate::solver::{dopri_dense, dopri_step, rk4_step, Work};
 
 /// The instants a step must land on: recorder samples, command breakpoints, sample-hold
@@ -73,15 +73,15 @@ struct Sim<'m> {
     rec: Recording,
     steps: usize,
     rejected: usize,
-    events: usize,
+    events: Vec<Event>,
 }
 
 impl Sim<'_> {
     /// After the state reached machine time `t`: holds, lamps, recorder. True to halt.
-    fn settle(&mut self, t: f64, modes: Option<&Modes>, stops: &Stops, first: bool) -> bool {
+    fn settle(&mut self, t: f64, mode: Mode<'_>, stops: &Stops, first: bool) -> bool {
         if self.p.update_holds(t, &self.w.v, &mut self.held, first) {
             let Work { v, k, .. } = &mut self.w;
-            self.p.eval(t, t, &self.x, v, &mut k[0], modes, &self.held);
+            self.p.eval(t, t, &self.x, v, &mut k[0], mode, &self.held);
         }
         let tp = t / self.p.time_scale;
         let over = self.lamps.check(tp, &self.w.v);
@@ -92,6 +92,23 @@ impl Sim<'_> {
             }
         }
         over && self.cfg.halt_on_overload
+    }
+
+    /// Records which modes changed at machine time `t`.
+    fn log_changes(&mut self, t: f64, before: &Modes, after: &Modes) {
+        let tp = t / self.p.time_scale;
+        for (k, (a, b)) in before.comparators.iter().zip(&after.comparators).enumerate() {
+            if a != b {
+                let s = self.p.comparator_signals[k];
+                self.events.push(Event { t: tp, component: self.m.id(s).to_string(), value: *b });
+            }
+        }
+        for (k, (a, b)) in before.stops.iter().zip(&after.stops).enumerate() {
+            if a != b {
+                let s = self.p.states[k].0;
+                self.events.push(Event { t: tp, component: self.m.id(s).to_string(), value: f64::from(*b) });
+            }
+        }
     }
 
     fn diverged(&self) -> bool {
@@ -128,7 +145,7 @@ impl Machine {
             rec: Recording::new(self.pens.iter().map(|(pen, _)| pen.clone()).collect()),
             steps: 0,
             rejected: 0,
-            events: 0,
+            events: Vec::new(),
         };
         match cfg.method {
             Method::Rk4 => run_rk4(&mut sim).map(|(t, halted)| sim.finish(t, halted)),
@@ -144,11 +161,14 @@ fn run_rk4(sim: &mut Sim) -> Result<(f64, bool), RunError> {
     let mut stops = Stops::new(p, cfg);
     let (h0, t_end) = (cfg.dt * beta, cfg.t_end * beta);
     let mut t = 0.0;
-    {
+    let mut on_stop = vec![0i8; p.state_count()];
+    let start = |sim: &mut Sim, t: f64, on_stop: &mut [i8]| {
         let Work { v, k, .. } = &mut sim.w;
-        p.eval(t, t, &sim.x, v, &mut k[0], None, &sim.held);
-    }
-    if sim.settle(t, None, &stops, true) {
+        p.eval(t, t, &sim.x, v, &mut k[0], Mode::Live(on_stop), &sim.held);
+        p.decide_stops(&sim.x, v, on_stop, &mut k[0]);
+    };
+    start(sim, t, &mut on_stop);
+    if sim.settle(t, Mode::Live(&on_stop), &stops, true) {
         return Ok((t, true));
     }
     let mut next = stops.next(t);
@@ -158,18 +178,15 @@ fn run_rk4(sim: &mut Sim) -> Result<(f64, bool), RunError> {
         if landing {
             h = next - t;
         }
-        rk4_step(p, t, h, &mut sim.x, &mut sim.w, &sim.held);
+        rk4_step(p, t, h, &mut sim.x, &mut sim.w, &on_stop, &sim.held);
         p.clamp(&mut sim.x);
         t = if landing { next } else { t + h };
         sim.steps += 1;
         if sim.steps > cfg.max_steps {
             return Err(RunError::TooManySteps { t: t / beta, steps: cfg.max_steps });
         }
-        {
-            let Work { v, k, .. } = &mut sim.w;
-            p.eval(t, t, &sim.x, v, &mut k[0], None, &sim.held);
-        }
-        if sim.settle(t, None, &stops, false) || sim.diverged() {
+        start(sim, t, &mut on_stop);
+        if sim.settle(t, Mode::Live(&on_stop), &stops, false) || sim.diverged() {
             return Ok((t, true));
         }
         if landing {
@@ -185,7 +202,7 @@ fn settle_modes(p: &Program, t: f64, x: &[f64], w: &mut Work, modes: &mut Modes,
     for _ in 0..=p.comparators + p.state_count() {
         {
             let Work { v, k, .. } = w;
-            p.eval(t, t, x, v, &mut k[0], Some(modes), held);
+            p.eval(t, t, x, v, &mut k[0], Mode::Frozen(modes), held);
         }
         p.live_modes(x, &w.v, &mut live);
         if live == *modes {
@@ -209,14 +226,16 @@ fn run_dopri(sim: &mut Sim) -> Result<(f64, bool), RunError> {
     {
         let Work { v, .. } = &mut sim.w;
         let mut dx = vec![0.0; p.state_count()];
-        p.eval(t, t, &sim.x, v, &mut dx, None, &sim.held);
+        let free = vec![0i8; p.state_count()];
+        p.eval(t, t, &sim.x, v, &mut dx, Mode::Live(&free), &sim.held);
     }
     p.live_modes(&sim.x, &sim.w.v, &mut modes);
     settle_modes(p, t, &sim.x, &mut sim.w, &mut modes, &sim.held);
-    if sim.settle(t, Some(&modes), &stops, true) {
+    if sim.settle(t, Mode::Frozen(&modes), &stops, true) {
         return Ok((t, true));
     }
     let mut live = modes.clone();
+    let mut before = modes.clone();
     let mut x0 = sim.x.clone();
     let mut xe = sim.x.clone();
     let mut next = stops.next(t);
@@ -225,7 +244,7 @@ fn run_dopri(sim: &mut Sim) -> Result<(f64, bool), RunError> {
         let step = if landing { next - t } else { h };
         x0.copy_from_slice(&sim.x);
         let err = dopri_step(p, t, step, &x0, &mut sim.w, &modes, &sim.held, cfg.rtol, cfg.atol);
-        if !(err <= 1.0) {
+        if err.is_nan() || err > 1.0 {
             sim.rejected += 1;
             h = step * if err.is_finite() { (0.9 * err.powf(-0.2)).clamp(0.1, 0.9) } else { 0.1 };
             if h < 1e-13 * t_end.max(1.0) {
@@ -241,7 +260,7 @@ fn run_dopri(sim: &mut Sim) -> Result<(f64, bool), RunError> {
                 let mid = 0.5 * (lo + hi);
                 dopri_dense(step, mid, &x0, &sim.w, &mut xe);
                 let mut dx = std::mem::take(&mut sim.w.xt);
-                p.eval(t + mid * step, t, &xe, &mut sim.w.v, &mut dx, Some(&modes), &sim.held);
+                p.eval(t + mid * step, t, &xe, &mut sim.w.v, &mut dx, Mode::Frozen(&modes), &sim.held);
                 sim.w.xt = dx;
                 p.live_modes(&xe, &sim.w.v, &mut live);
                 if live != modes {
@@ -263,12 +282,15 @@ fn run_dopri(sim: &mut Sim) -> Result<(f64, bool), RunError> {
         if sim.steps > cfg.max_steps {
             return Err(RunError::TooManySteps { t: t / beta, steps: cfg.max_steps });
         }
+        before.clone_from(&modes);
         if event {
-            sim.events += 1;
             p.live_modes(&sim.x, &sim.w.v, &mut modes);
         }
         settle_modes(p, t, &sim.x, &mut sim.w, &mut modes, &sim.held);
-        if sim.settle(t, Some(&modes), &stops, false) || sim.diverged() {
+        if before != modes {
+            sim.log_changes(t, &before, &modes);
+        }
+        if sim.settle(t, Mode::Frozen(&modes), &stops, false) || sim.diverged() {
             return Ok((t, true));
         }
         if !event {

@@ -1,6 +1,7 @@
 //! The two steppers: classical RK4 and Dormand–Prince 5(4) with its dense output.
+#![allow(clippy::needless_range_loop)] // index loops read closest to the tableaux
 
-use crate::program::{Modes, Program};
+use crate::program::{Mode, Modes, Program};
 
 /// Scratch space for one run, allocated once.
 pub(crate) struct Work {
@@ -13,29 +14,35 @@ pub(crate) struct Work {
 impl Work {
     pub fn new(p: &Program) -> Self {
         let n = p.state_count();
-        Work { v: vec![0.0; p.signal_count()], k: std::array::from_fn(|_| vec![0.0; n]), xt: vec![0.0; n], y1: vec![0.0; n] }
+        Work {
+            v: vec![0.0; p.signal_count()],
+            k: std::array::from_fn(|_| vec![0.0; n]),
+            xt: vec![0.0; n],
+            y1: vec![0.0; n],
+        }
     }
 }
 
-/// One RK4 step of size `h` from (t, x), with `w.k[0]` already the rate at (t, x).
+/// One RK4 step of size `h` from (t, x), with `w.k[0]` already the rate at (t, x) and the
+/// integrator stops decided at (t, x).
 /// Leaves the new state in `x`.
 #[inline]
-pub(crate) fn rk4_step(p: &Program, t: f64, h: f64, x: &mut [f64], w: &mut Work, held: &[f64]) {
+pub(crate) fn rk4_step(p: &Program, t: f64, h: f64, x: &mut [f64], w: &mut Work, stops: &[i8], held: &[f64]) {
     let Work { v, k, xt, .. } = w;
     let [k1, k2, k3, k4, ..] = k;
     let n = x.len();
     for i in 0..n {
         xt[i] = x[i] + 0.5 * h * k1[i];
     }
-    p.eval(t + 0.5 * h, t, xt, v, k2, None, held);
+    p.eval(t + 0.5 * h, t, xt, v, k2, Mode::Live(stops), held);
     for i in 0..n {
         xt[i] = x[i] + 0.5 * h * k2[i];
     }
-    p.eval(t + 0.5 * h, t, xt, v, k3, None, held);
+    p.eval(t + 0.5 * h, t, xt, v, k3, Mode::Live(stops), held);
     for i in 0..n {
         xt[i] = x[i] + h * k3[i];
     }
-    p.eval(t + h, t, xt, v, k4, None, held);
+    p.eval(t + h, t, xt, v, k4, Mode::Live(stops), held);
     for i in 0..n {
         x[i] += h / 6.0 * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]);
     }
@@ -52,7 +59,8 @@ const A: [[f64; 6]; 7] = [
     [35.0 / 384.0, 0.0, 500.0 / 1113.0, 125.0 / 192.0, -2187.0 / 6784.0, 11.0 / 84.0],
 ];
 /// Fifth-order weights minus fourth-order weights: the error estimate.
-const E: [f64; 7] = [71.0 / 57600.0, 0.0, -71.0 / 16695.0, 71.0 / 1920.0, -17253.0 / 339200.0, 22.0 / 525.0, -1.0 / 40.0];
+const E: [f64; 7] =
+    [71.0 / 57600.0, 0.0, -71.0 / 16695.0, 71.0 / 1920.0, -17253.0 / 339200.0, 22.0 / 525.0, -1.0 / 40.0];
 /// Dense-output coefficients (Hairer, Nørsett & Wanner, `contd5`).
 const D: [f64; 7] = [
     -12715105075.0 / 11282082432.0,
@@ -67,7 +75,18 @@ const D: [f64; 7] = [
 /// One Dormand–Prince attempt of size `h` from (t, x) with modes frozen; `w.k[0]` holds the
 /// rate at (t, x). The candidate state goes to `w.y1`, its rate to `w.k[6]` and its signals
 /// to `w.v`. Returns the scaled error norm (accept when ≤ 1).
-pub(crate) fn dopri_step(p: &Program, t: f64, h: f64, x: &[f64], w: &mut Work, modes: &Modes, held: &[f64], rtol: f64, atol: f64) -> f64 {
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn dopri_step(
+    p: &Program,
+    t: f64,
+    h: f64,
+    x: &[f64],
+    w: &mut Work,
+    modes: &Modes,
+    held: &[f64],
+    rtol: f64,
+    atol: f64,
+) -> f64 {
     let n = x.len();
     for s in 1..7 {
         for i in 0..n {
@@ -77,7 +96,7 @@ pub(crate) fn dopri_step(p: &Program, t: f64, h: f64, x: &[f64], w: &mut Work, m
             }
             w.xt[i] = x[i] + h * acc;
         }
-        p.eval(t + C[s] * h, t, &w.xt, &mut w.v, &mut w.k[s], Some(modes), held);
+        p.eval(t + C[s] * h, t, &w.xt, &mut w.v, &mut w.k[s], Mode::Frozen(modes), held);
     }
     // The seventh stage is evaluated at the fifth-order solution itself (FSAL).
     w.y1.copy_from_slice(&w.xt);

@@ -289,10 +289,7 @@ impl ExprParser<'_> {
         let Some(&(_, func, arity)) = Func::ALL.iter().find(|(n, _, _)| *n == name) else {
             self.pos = start;
             let known: Vec<&str> = Func::ALL.iter().map(|(n, _, _)| *n).collect();
-            return Err(self.error(format!(
-                "unknown function `{name}` (known: {})",
-                known.join(", ")
-            )));
+            return Err(self.error(format!("unknown function `{name}` (known: {})", known.join(", "))));
         };
         self.pos += 1;
         let mut args = vec![self.sum()?];

@@ -21,8 +21,20 @@ use crate::yaml::{self, Node, Value};
 use std::path::Path;
 use std::sync::Arc;
 
-const MOD_KEYS: &[&str] =
-    &["mod", "title", "description", "source", "base", "inputs", "parameters", "add", "connect", "set", "remove", "pens"];
+const MOD_KEYS: &[&str] = &[
+    "mod",
+    "title",
+    "description",
+    "source",
+    "base",
+    "inputs",
+    "parameters",
+    "add",
+    "connect",
+    "set",
+    "remove",
+    "pens",
+];
 
 impl Patch {
     /// Applies a modification file; all its mistakes are reported together.

@@ -51,9 +51,8 @@ impl Parameters {
     }
 
     pub fn load(path: &Path) -> Result<Parameters, Diagnostics> {
-        let text = std::fs::read_to_string(path).map_err(|e| {
-            Diagnostic::new(Location::file_start(path), format!("cannot read the parameter file: {e}"))
-        })?;
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| Diagnostic::new(Location::file_start(path), format!("cannot read the parameter file: {e}")))?;
         Self::parse(&text, path)
     }
 
@@ -62,10 +61,8 @@ impl Parameters {
         let root = yaml::parse(text_in, &file)?;
         let mut diags = Diagnostics::default();
         check_keys(&root, &["title", "parameters", "source"], "a parameter file", None, &mut diags);
-        let mut out = Parameters {
-            title: root.get("title").and_then(|t| t.as_str()).map(str::to_string),
-            entries: Vec::new(),
-        };
+        let mut out =
+            Parameters { title: root.get("title").and_then(|t| t.as_str()).map(str::to_string), entries: Vec::new() };
         let Some(list) = root.get("parameters") else {
             diags.push(
                 Diagnostic::new(root.location.clone(), "the parameter file has no `parameters:` mapping")
@@ -101,9 +98,9 @@ impl Parameters {
             if !diags.is_empty() {
                 return Err(diags);
             }
-            let value = v.get("value").ok_or_else(|| {
-                Diagnostic::new(v.location.clone(), format!("parameter `{name}` has no `value`"))
-            })?;
+            let value = v
+                .get("value")
+                .ok_or_else(|| Diagnostic::new(v.location.clone(), format!("parameter `{name}` has no `value`")))?;
             let s = |k: &str| v.get(k).and_then(|n| n.as_str()).map(str::to_string);
             (value, s("unit"), s("description"))
         } else {
@@ -145,11 +142,7 @@ mod tests {
 
     #[test]
     fn mistakes_are_all_reported() {
-        let e = Parameters::parse(
-            "parameters:\n  a: {valu: 2}\n  b: c*2\n  b: 1\n",
-            Path::new("p.yaml"),
-        )
-        .unwrap_err();
+        let e = Parameters::parse("parameters:\n  a: {valu: 2}\n  b: c*2\n  b: 1\n", Path::new("p.yaml")).unwrap_err();
         assert_eq!(e.len(), 3, "{e}");
         assert!(e.to_string().contains("did you mean `value`?"));
     }

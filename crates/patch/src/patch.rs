@@ -46,9 +46,12 @@ impl Component {
         };
         let Some(entries) = body.as_map() else {
             diags.push(
-                Diagnostic::new(body.location.clone(), format!("a component must be a mapping, found {}", body.describe()))
-                    .component(&id_text)
-                    .help("write `ID: {kind: pot, input: …, setting: …}`"),
+                Diagnostic::new(
+                    body.location.clone(),
+                    format!("a component must be a mapping, found {}", body.describe()),
+                )
+                .component(&id_text)
+                .help("write `ID: {kind: pot, input: …, setting: …}`"),
             );
             return None;
         };
@@ -144,8 +147,18 @@ pub struct Patch {
 }
 
 const PATCH_KEYS: &[&str] = &[
-    "patch", "title", "description", "source", "parameters", "time_scale", "base", "mods", "inputs",
-    "components", "pens", "run",
+    "patch",
+    "title",
+    "description",
+    "source",
+    "parameters",
+    "time_scale",
+    "base",
+    "mods",
+    "inputs",
+    "components",
+    "pens",
+    "run",
 ];
 
 impl Patch {
@@ -178,7 +191,9 @@ impl Patch {
                 Ok(b) => Self::load_nested(&dir.join(b), depth + 1)?,
                 Err(d) => return Err(d.into()),
             },
-            Some(b) => return Err(Diagnostic::new(b.location.clone(), "patches name each other as `base` in a circle").into()),
+            Some(b) => {
+                return Err(Diagnostic::new(b.location.clone(), "patches name each other as `base` in a circle").into())
+            }
             None => Patch {
                 name: String::new(),
                 title: None,
@@ -212,7 +227,9 @@ impl Patch {
         if let Some(b) = root.get("time_scale") {
             match number(b, "`time_scale`") {
                 Ok(v) if v > 0.0 => patch.time_scale = v,
-                Ok(v) => diags.push(Diagnostic::new(b.location.clone(), format!("`time_scale` must be positive, not {v}"))),
+                Ok(v) => {
+                    diags.push(Diagnostic::new(b.location.clone(), format!("`time_scale` must be positive, not {v}")))
+                }
                 Err(d) => diags.push(d),
             }
         }

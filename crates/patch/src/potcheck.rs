@@ -60,8 +60,11 @@ impl PotTable {
             .map_err(|e| Diagnostic::new(Location::file_start(path), format!("cannot read the pot table: {e}")))?;
         serde_yaml::from_str(&text).map_err(|e| {
             let (line, column) = e.location().map(|l| (l.line(), l.column())).unwrap_or((1, 1));
-            Diagnostic::new(Location { file: std::sync::Arc::new(path.to_path_buf()), line, column }, format!("bad pot table: {e}"))
-                .help("each entry reads `potN: {expression: …, published: 0.1234, role: …}`")
+            Diagnostic::new(
+                Location { file: std::sync::Arc::new(path.to_path_buf()), line, column },
+                format!("bad pot table: {e}"),
+            )
+            .help("each entry reads `potN: {expression: …, published: 0.1234, role: …}`")
         })
     }
 }
@@ -103,7 +106,9 @@ pub fn check(patch: &Patch, table: Option<&PotTable>, default_tol: f64) -> Vec<P
         .filter(|c| c.kind == "pot")
         .map(|c| {
             let entry = table.and_then(|t| t.pots.get(&c.id));
-            let expression = c.field("expression").and_then(|n| n.as_str().map(str::to_string).or_else(|| n.as_f64().map(|v| v.to_string())));
+            let expression = c
+                .field("expression")
+                .and_then(|n| n.as_str().map(str::to_string).or_else(|| n.as_f64().map(|v| v.to_string())));
             let setting = c.field("setting").and_then(|n| n.as_f64());
             let published = entry.and_then(|e| e.published).or_else(|| c.field("published").and_then(|n| n.as_f64()));
             row(patch, &c.id, expression, setting, published, entry, tol)
@@ -114,12 +119,21 @@ pub fn check(patch: &Patch, table: Option<&PotTable>, default_tol: f64) -> Vec<P
 }
 
 fn natural_key(id: &str) -> (String, u64) {
-    let digits: String = id.chars().rev().take_while(|c| c.is_ascii_digit()).collect::<Vec<_>>().into_iter().rev().collect();
+    let digits: String =
+        id.chars().rev().take_while(|c| c.is_ascii_digit()).collect::<Vec<_>>().into_iter().rev().collect();
     let stem = id[..id.len() - digits.len()].to_string();
     (stem, digits.parse().unwrap_or(0))
 }
 
-fn row(patch: &Patch, pot: &str, expression: Option<String>, setting: Option<f64>, published: Option<f64>, entry: Option<&TableEntry>, tol: f64) -> PotRow {
+fn row(
+    patch: &Patch,
+    pot: &str,
+    expression: Option<String>,
+    setting: Option<f64>,
+    published: Option<f64>,
+    entry: Option<&TableEntry>,
+    tol: f64,
+) -> PotRow {
     let mut reasons: Vec<String> = Vec::new();
     let own = expression.as_deref().map(|e| eval(patch, e));
     let reference = entry.and_then(|e| e.expression.as_deref()).map(|e| eval(patch, e));
@@ -162,7 +176,9 @@ fn row(patch: &Patch, pot: &str, expression: Option<String>, setting: Option<f64
             reasons.push(why);
         }
         (None, Some(_)) => {}
-        (None, None) if expression.is_none() && entry.is_none_or(|e| e.expression.is_none()) => reasons.push("no expression to check the setting against".into()),
+        (None, None) if expression.is_none() && entry.is_none_or(|e| e.expression.is_none()) => {
+            reasons.push("no expression to check the setting against".into())
+        }
         _ => {}
     }
     if let (Some(p), Some(c)) = (published, computed) {

@@ -1,8 +1,8 @@
 //! Time functions for commands: piecewise-constant steps and piecewise-linear ramps.
 
 use crate::diag::Diagnostic;
-use crate::fields::{breakpoints, check_keys};
 use crate::diag::Diagnostics;
+use crate::fields::{breakpoints, check_keys};
 use crate::yaml::Node;
 
 /// A command signal in physical units as a function of problem time.

@@ -19,7 +19,10 @@ pub struct Node {
 #[derive(Debug, Clone, PartialEq)]
 pub enum Value {
     /// A scalar as written; `quoted` scalars are never numbers.
-    Scalar { text: String, quoted: bool },
+    Scalar {
+        text: String,
+        quoted: bool,
+    },
     Seq(Vec<Node>),
     /// Keys keep their order and their own places.
     Map(Vec<(Node, Node)>),
@@ -117,10 +120,7 @@ pub fn parse(text: &str, file: &Arc<PathBuf>) -> Result<Node, Diagnostic> {
         )
         .help("write each component out in full"));
     }
-    Ok(builder.root.unwrap_or(Node {
-        value: Value::Map(Vec::new()),
-        location: Location::new(file, 1, 1),
-    }))
+    Ok(builder.root.unwrap_or(Node { value: Value::Map(Vec::new()), location: Location::new(file, 1, 1) }))
 }
 
 enum Open {
@@ -171,9 +171,7 @@ impl MarkedEventReceiver for Builder {
             Event::SequenceEnd | Event::MappingEnd => {
                 let node = match self.stack.pop() {
                     Some(Open::Seq(location, items)) => Node { value: Value::Seq(items), location },
-                    Some(Open::Map(location, entries, _)) => {
-                        Node { value: Value::Map(entries), location }
-                    }
+                    Some(Open::Map(location, entries, _)) => Node { value: Value::Map(entries), location },
                     None => return,
                 };
                 self.add(node);

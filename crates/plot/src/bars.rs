@@ -44,7 +44,11 @@ impl Bars {
             .y_labels(n)
             .y_label_formatter(&|y| {
                 let i = (n as f64 - y - 0.5).round();
-                if (n as f64 - y - 0.5 - i).abs() < 0.05 && i >= 0.0 { labels.get(i as usize).cloned().unwrap_or_default() } else { String::new() }
+                if (n as f64 - y - 0.5 - i).abs() < 0.05 && i >= 0.0 {
+                    labels.get(i as usize).cloned().unwrap_or_default()
+                } else {
+                    String::new()
+                }
             })
             .x_label_formatter(&|v| format_tick(*v))
             .label_style(("sans-serif", 13))

@@ -108,7 +108,8 @@ pub(crate) fn chart(c: &Chart, path: &Path, width: u32, height: u32) -> Result<(
         for (k, trace) in lane.traces.iter().enumerate() {
             let ink = INKS[trace.ink.unwrap_or(k) % INKS.len()];
             let style = ink.stroke_width(2);
-            let points: Vec<(f64, f64)> = trace.t.iter().copied().zip(trace.y.iter().copied()).filter(|(_, y)| y.is_finite()).collect();
+            let points: Vec<(f64, f64)> =
+                trace.t.iter().copied().zip(trace.y.iter().copied()).filter(|(_, y)| y.is_finite()).collect();
             if trace.dashed {
                 chart
                     .draw_series(DashedLineSeries::new(points, 8, 5, ink.stroke_width(2)))
@@ -147,6 +148,10 @@ pub(crate) fn format_tick(v: f64) -> String {
     } else {
         let s = format!("{v:.3}");
         let s = s.trim_end_matches('0').trim_end_matches('.');
-        if s == "-0" { "0".into() } else { s.to_string() }
+        if s == "-0" {
+            "0".into()
+        } else {
+            s.to_string()
+        }
     }
 }

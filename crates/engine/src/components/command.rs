@@ -56,7 +56,11 @@ pub fn build(ctx: &mut Ctx) -> Option<Block<Input>> {
                     Some(s) => format!("did you mean `{s}`?"),
                     None => format!("declare it under `inputs:`; the patch declares: {}", names.join(", ")),
                 };
-                ctx.error(at.as_ref(), format!("the command reads run input `{name}`, which the patch does not declare"), Some(help));
+                ctx.error(
+                    at.as_ref(),
+                    format!("the command reads run input `{name}`, which the patch does not declare"),
+                    Some(help),
+                );
                 return None;
             }
         }

@@ -14,7 +14,11 @@ pub fn build(ctx: &mut Ctx) -> Option<Block<Input>> {
     let value = ctx.number("value", None)?;
     if value.abs() > 1.0 {
         let at = ctx.field("value").cloned();
-        ctx.error(at.as_ref(), format!("a reference of {value} is beyond ±1 machine unit"), Some("scale it below 1 and restore the factor with an amplifier gain".into()));
+        ctx.error(
+            at.as_ref(),
+            format!("a reference of {value} is beyond ±1 machine unit"),
+            Some("scale it below 1 and restore the factor with an amplifier gain".into()),
+        );
         return None;
     }
     Some(Block::Constant(Constant { value }))

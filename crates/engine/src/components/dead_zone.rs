@@ -43,7 +43,11 @@ pub fn build(ctx: &mut Ctx) -> Option<Block<Input>> {
         let width = ctx.number("width", None)?;
         if !(0.0..1.0).contains(&width) {
             let at = ctx.field("width").cloned();
-            ctx.error(at.as_ref(), format!("a dead-zone half-width of {width} is outside [0, 1)"), Some("or bias it with `upper: POT` and `lower: POT`".into()));
+            ctx.error(
+                at.as_ref(),
+                format!("a dead-zone half-width of {width} is outside [0, 1)"),
+                Some("or bias it with `upper: POT` and `lower: POT`".into()),
+            );
             return None;
         }
         (width, None)

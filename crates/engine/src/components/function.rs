@@ -90,7 +90,9 @@ pub fn build(ctx: &mut Ctx) -> Option<Block<Input>> {
                 Some(s) => format!("did you mean `{s}`?"),
                 None => format!("the functions are: {}", NAMES.join(", ")),
             };
-            let what = other.map(|o| format!("unknown function `{o}`")).unwrap_or_else(|| "a `function` needs `function:`".into());
+            let what = other
+                .map(|o| format!("unknown function `{o}`"))
+                .unwrap_or_else(|| "a `function` needs `function:`".into());
             ctx.error(at.as_ref(), what, Some(help));
             return None;
         }
@@ -122,7 +124,11 @@ fn table(ctx: &mut Ctx) -> Option<Vec<(f64, f64)>> {
 pub(crate) fn single(ctx: &mut Ctx, inputs: Vec<Input>) -> Option<Input> {
     if inputs.len() > 1 {
         let kind = ctx.component.kind.clone();
-        ctx.error(None, format!("a `{kind}` has one input, not {}", inputs.len()), Some("sum the signals in a summer first".into()));
+        ctx.error(
+            None,
+            format!("a `{kind}` has one input, not {}", inputs.len()),
+            Some("sum the signals in a summer first".into()),
+        );
         return None;
     }
     inputs.into_iter().next()

@@ -22,16 +22,6 @@ impl Integrator<Term> {
         -sum(&self.inputs, v)
     }
 
-    /// dy/dt with the stops: zero on a stop while pushing outward.
-    #[inline(always)]
-    pub fn rate(&self, y: f64, v: &[f64]) -> f64 {
-        let d = self.raw_rate(v);
-        match self.limits {
-            Some((lo, hi)) if (y >= hi && d > 0.0) || (y <= lo && d < 0.0) => 0.0,
-            _ => d,
-        }
-    }
-
     /// Which stop the output is on: −1 low, +1 high, 0 free (given the push `d`).
     #[inline]
     pub fn stop(&self, y: f64, d: f64) -> i8 {
@@ -60,7 +50,11 @@ pub fn build(ctx: &mut Ctx) -> Option<Block<Input>> {
         Some(l) if l.len() == 2 && l[0] < l[1] => Some((l[0], l[1])),
         Some(_) => {
             let at = ctx.field("limits").cloned();
-            ctx.error(at.as_ref(), "`limits` must be [lo, hi] with lo < hi", Some("for example `limits: [-1, 1]`".into()));
+            ctx.error(
+                at.as_ref(),
+                "`limits` must be [lo, hi] with lo < hi",
+                Some("for example `limits: [-1, 1]`".into()),
+            );
             return None;
         }
         None if ctx.field("limits").is_some() => return None,
@@ -68,7 +62,11 @@ pub fn build(ctx: &mut Ctx) -> Option<Block<Input>> {
     };
     if let Some((lo, hi)) = limits {
         if !(lo..=hi).contains(&-ic) {
-            ctx.error(ctx.field("ic").cloned().as_ref(), format!("the initial output {} lies outside the stops [{lo}, {hi}]", -ic), None);
+            ctx.error(
+                ctx.field("ic").cloned().as_ref(),
+                format!("the initial output {} lies outside the stops [{lo}, {hi}]", -ic),
+                None,
+            );
             return None;
         }
     }

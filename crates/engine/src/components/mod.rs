@@ -46,6 +46,7 @@ pub struct Term {
 }
 
 impl Term {
+    /// `gain · v[src]`.
     #[inline(always)]
     pub fn read(&self, v: &[f64]) -> f64 {
         self.gain * v[self.src as usize]
@@ -95,9 +96,14 @@ impl<S> Block<S> {
             Block::Divider(c) => vec![&c.numerator, &c.denominator],
             Block::Function(c) => vec![&c.input],
             Block::Limiter(c) => vec![&c.input],
-            Block::DeadZone(c) => [Some(&c.input), c.bias.as_ref().map(|b| &b.0), c.bias.as_ref().map(|b| &b.1)].into_iter().flatten().collect(),
+            Block::DeadZone(c) => [Some(&c.input), c.bias.as_ref().map(|b| &b.0), c.bias.as_ref().map(|b| &b.1)]
+                .into_iter()
+                .flatten()
+                .collect(),
             Block::Comparator(c) => c.inputs.iter().collect(),
-            Block::Switch(c) => [Some(&c.control), Some(&c.positive), c.negative.as_ref()].into_iter().flatten().collect(),
+            Block::Switch(c) => {
+                [Some(&c.control), Some(&c.positive), c.negative.as_ref()].into_iter().flatten().collect()
+            }
             Block::SinCos(c) => vec![&c.input],
             Block::TrackHold(c) => vec![&c.input, &c.control],
             Block::SampleHold(c) => vec![&c.input],
@@ -126,17 +132,38 @@ impl<S> Block<S> {
             Block::Constant(c) => Block::Constant(c),
             Block::Command(c) => Block::Command(c),
             Block::Potentiometer(c) => Block::Potentiometer(Potentiometer { input: f(c.input), setting: c.setting }),
-            Block::Summer(c) => Block::Summer(Summer { inputs: c.inputs.into_iter().map(&mut *f).collect(), scale: c.scale, limits: c.limits, feedback: c.feedback }),
-            Block::Integrator(c) => Block::Integrator(Integrator { inputs: c.inputs.into_iter().map(f).collect(), ic: c.ic, limits: c.limits }),
+            Block::Summer(c) => Block::Summer(Summer {
+                inputs: c.inputs.into_iter().map(&mut *f).collect(),
+                scale: c.scale,
+                limits: c.limits,
+                feedback: c.feedback,
+            }),
+            Block::Integrator(c) => Block::Integrator(Integrator {
+                inputs: c.inputs.into_iter().map(f).collect(),
+                ic: c.ic,
+                limits: c.limits,
+            }),
             Block::Multiplier(c) => Block::Multiplier(Multiplier { a: f(c.a), b: f(c.b) }),
             Block::Divider(c) => Block::Divider(Divider { numerator: f(c.numerator), denominator: f(c.denominator) }),
             Block::Function(c) => Block::Function(FunctionGenerator { input: f(c.input), function: c.function }),
             Block::Limiter(c) => Block::Limiter(Limiter { input: f(c.input), lo: c.lo, hi: c.hi }),
-            Block::DeadZone(c) => Block::DeadZone(DeadZone { input: f(c.input), width: c.width, bias: c.bias.map(|(a, b)| (f(a), f(b))) }),
-            Block::Comparator(c) => Block::Comparator(Comparator { inputs: c.inputs.into_iter().map(f).collect(), slot: c.slot }),
-            Block::Switch(c) => Block::Switch(Switch { control: f(c.control), positive: f(c.positive), negative: c.negative.map(&mut *f) }),
-            Block::SinCos(c) => Block::SinCos(SinCos { input: f(c.input), full_scale_deg: c.full_scale_deg, cosine: c.cosine }),
-            Block::TrackHold(c) => Block::TrackHold(TrackHold { input: f(c.input), control: f(c.control), slot: c.slot }),
+            Block::DeadZone(c) => {
+                Block::DeadZone(DeadZone { input: f(c.input), width: c.width, bias: c.bias.map(|(a, b)| (f(a), f(b))) })
+            }
+            Block::Comparator(c) => {
+                Block::Comparator(Comparator { inputs: c.inputs.into_iter().map(f).collect(), slot: c.slot })
+            }
+            Block::Switch(c) => Block::Switch(Switch {
+                control: f(c.control),
+                positive: f(c.positive),
+                negative: c.negative.map(&mut *f),
+            }),
+            Block::SinCos(c) => {
+                Block::SinCos(SinCos { input: f(c.input), full_scale_deg: c.full_scale_deg, cosine: c.cosine })
+            }
+            Block::TrackHold(c) => {
+                Block::TrackHold(TrackHold { input: f(c.input), control: f(c.control), slot: c.slot })
+            }
             Block::SampleHold(c) => Block::SampleHold(SampleHold { input: f(c.input), period: c.period, slot: c.slot }),
         }
     }
@@ -152,20 +179,48 @@ pub struct Kind {
 /// The registry: a new component is one new file and one line here.
 pub const KINDS: &[Kind] = &[
     Kind { name: "constant", summary: "reference voltage: a fixed machine-unit value", build: constant::build },
-    Kind { name: "command", summary: "a run input or inline steps/ramp, divided by its full scale", build: command::build },
+    Kind {
+        name: "command",
+        summary: "a run input or inline steps/ramp, divided by its full scale",
+        build: command::build,
+    },
     Kind { name: "pot", summary: "coefficient potentiometer: a·u, a ∈ [0, 1]", build: potentiometer::build },
-    Kind { name: "summer", summary: "inverting summer: −Σ gᵢ·uᵢ (optionally a feedback pot and a feedback limiter)", build: summer::build },
+    Kind {
+        name: "summer",
+        summary: "inverting summer: −Σ gᵢ·uᵢ (optionally a feedback pot and a feedback limiter)",
+        build: summer::build,
+    },
     Kind { name: "inverter", summary: "inverter: −u", build: summer::build_inverter },
-    Kind { name: "integrator", summary: "inverting integrator, optionally limited: −(IC + ∫Σ gᵢ·uᵢ dt)", build: integrator::build },
+    Kind {
+        name: "integrator",
+        summary: "inverting integrator, optionally limited: −(IC + ∫Σ gᵢ·uᵢ dt)",
+        build: integrator::build,
+    },
     Kind { name: "multiplier", summary: "x·y", build: multiplier::build },
     Kind { name: "divider", summary: "x/y", build: divider::build },
-    Kind { name: "function", summary: "function generator: abs, sign, sqrt_abs, signed_sqrt, x_abs_x, square, table", build: function::build },
+    Kind {
+        name: "function",
+        summary: "function generator: abs, sign, sqrt_abs, signed_sqrt, x_abs_x, square, table",
+        build: function::build,
+    },
     Kind { name: "limiter", summary: "saturation between lo and hi", build: limiter::build },
     Kind { name: "dead_zone", summary: "dead zone of half-width d: u − d, 0, u + d", build: dead_zone::build },
     Kind { name: "comparator", summary: "+1 when Σ gᵢ·uᵢ > 0, else −1", build: comparator::build },
-    Kind { name: "switch", summary: "electronic switch: `positive` when control > 0, else `negative`", build: switch::build },
+    Kind {
+        name: "switch",
+        summary: "electronic switch: `positive` when control > 0, else `negative`",
+        build: switch::build,
+    },
     Kind { name: "sin", summary: "sine generator: sin(u·full-scale angle)", build: sincos::build_sin },
     Kind { name: "cos", summary: "cosine generator: cos(u·full-scale angle)", build: sincos::build_cos },
-    Kind { name: "track_hold", summary: "tracks its input while control > 0, holds otherwise", build: track_hold::build },
-    Kind { name: "sample_hold", summary: "samples its input every `period` seconds and holds it", build: sample_hold::build },
+    Kind {
+        name: "track_hold",
+        summary: "tracks its input while control > 0, holds otherwise",
+        build: track_hold::build,
+    },
+    Kind {
+        name: "sample_hold",
+        summary: "samples its input every `period` seconds and holds it",
+        build: sample_hold::build,
+    },
 ];

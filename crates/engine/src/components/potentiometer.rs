@@ -26,7 +26,11 @@ pub fn build(ctx: &mut Ctx) -> Option<Block<Input>> {
         Some(n) => match n.as_str().map(|s| ctx.expression(s)).unwrap_or_else(|| ctx.value(n)) {
             Ok(v) => Some(v),
             Err(m) => {
-                ctx.error(Some(n), m, Some("an expression may use the parameter file's names and the numeric run inputs".into()));
+                ctx.error(
+                    Some(n),
+                    m,
+                    Some("an expression may use the parameter file's names and the numeric run inputs".into()),
+                );
                 return None;
             }
         },
@@ -36,7 +40,11 @@ pub fn build(ctx: &mut Ctx) -> Option<Block<Input>> {
         Some(n) => match n.as_f64() {
             Some(v) => Some(v),
             None => {
-                ctx.error(Some(n), format!("`setting` must be a number, found {}", n.describe()), Some("put a formula under `expression:`".into()));
+                ctx.error(
+                    Some(n),
+                    format!("`setting` must be a number, found {}", n.describe()),
+                    Some("put a formula under `expression:`".into()),
+                );
                 return None;
             }
         },
@@ -53,7 +61,7 @@ pub fn build(ctx: &mut Ctx) -> Option<Block<Input>> {
     if !(0.0..=1.0).contains(&setting) {
         ctx.error(
             at.as_ref(),
-            format!("pot {what} {setting:.6} is outside [0, 1]"),
+            format!("pot {what} {} is outside [0, 1]", (setting * 1e6).round() / 1e6),
             Some("a potentiometer can only attenuate: set it in [0, 1] and move the rest of the gain to an amplifier input (gain 10)".into()),
         );
         return None;

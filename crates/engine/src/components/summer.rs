@@ -41,7 +41,11 @@ pub fn build(ctx: &mut Ctx) -> Option<Block<Input>> {
         Some(l) if l.len() == 2 && l[0] < l[1] && l[0] >= -1.0 && l[1] <= 1.0 => Some((l[0], l[1])),
         Some(_) => {
             let at = ctx.field("limits").cloned();
-            ctx.error(at.as_ref(), "`limits` must be [lo, hi] with −1 ≤ lo < hi ≤ 1", Some("a feedback limiter bounds the output within full scale".into()));
+            ctx.error(
+                at.as_ref(),
+                "`limits` must be [lo, hi] with −1 ≤ lo < hi ≤ 1",
+                Some("a feedback limiter bounds the output within full scale".into()),
+            );
             return None;
         }
         None if ctx.field("limits").is_some() => return None,
@@ -55,7 +59,11 @@ pub fn build_inverter(ctx: &mut Ctx) -> Option<Block<Input>> {
     let inputs = ctx.inputs(1);
     if inputs.len() != 1 || inputs[0].gain != 1.0 {
         if !inputs.is_empty() {
-            ctx.error(None, "an inverter has exactly one input of gain 1", Some("use a `summer` for several inputs or other gains".into()));
+            ctx.error(
+                None,
+                "an inverter has exactly one input of gain 1",
+                Some("use a `summer` for several inputs or other gains".into()),
+            );
         }
         return None;
     }

@@ -52,20 +52,24 @@ const K_C: f64 = 0.99;
 pub type State = [f64; 4];
 
 impl Gear {
-    fn rates(&self, s: &State) -> State {
+    /// The state rates: [ż, Ṗ_L, θ̈, θ̇], with the spool held (ż = 0) when `on_stop`.
+    pub fn rates(&self, s: &State, on_stop: bool) -> State {
         let [z, p_l, w, th] = *s;
         let rad = th.to_radians();
         // eq. 6, eq. 1
         let y = L * rad.sin() + A * p_l / K12;
         let x = ((K1 * THETA_MAX * (self.theta0 / THETA_MAX - y / Y_MAX) - K3 * z) / K2).clamp(-X_MAX, X_MAX);
         // eq. 2: the spool on its stops
-        let mut zdot = K4 * x;
-        if (z >= Z_MAX && zdot > 0.0) || (z <= -Z_MAX && zdot < 0.0) {
-            zdot = 0.0;
-        }
+        let zdot = if on_stop { 0.0 } else { K4 * x };
         // eqs. 3–5
         let zn = z / Z_MAX;
-        let z1 = if zn > DB { zn - DB } else if zn < -DB { zn + DB } else { 0.0 };
+        let z1 = if zn > DB {
+            zn - DB
+        } else if zn < -DB {
+            zn + DB
+        } else {
+            0.0
+        };
         let z2 = 0.5 * z1 + 0.5 * z1 * z1.abs();
         let sgn = |v: f64| if v > 0.0 { 1.0 } else { -1.0 };
         let delta = PS - sgn(z2) * p_l;
@@ -101,10 +105,15 @@ impl Gear {
         let mut out = vec![[0.0, s[3], s[2], s[1], s[0]]];
         let add = |a: &State, k: &State, h: f64| -> State { std::array::from_fn(|i| a[i] + h * k[i]) };
         for n in 1..=steps {
-            let k1 = self.rates(&s);
-            let k2 = self.rates(&add(&s, &k1, 0.5 * dt));
-            let k3 = self.rates(&add(&s, &k2, 0.5 * dt));
-            let k4 = self.rates(&add(&s, &k3, dt));
+            // The spool rests on a stop for the whole step when it starts there pushing out.
+            let mut k1 = self.rates(&s, false);
+            let on_stop = (s[0] >= Z_MAX && k1[0] > 0.0) || (s[0] <= -Z_MAX && k1[0] < 0.0);
+            if on_stop {
+                k1[0] = 0.0;
+            }
+            let k2 = self.rates(&add(&s, &k1, 0.5 * dt), on_stop);
+            let k3 = self.rates(&add(&s, &k2, 0.5 * dt), on_stop);
+            let k4 = self.rates(&add(&s, &k3, dt), on_stop);
             s = std::array::from_fn(|i| s[i] + dt / 6.0 * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]));
             s[0] = s[0].clamp(-Z_MAX, Z_MAX);
             if n % per == 0 {

@@ -1,0 +1,83 @@
+//! The binary as a user meets it: the README's main command, exit codes, no half-written files.
+
+use crate::support::root;
+use std::process::Command;
+
+fn patchboard(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_patchboard")).args(args).current_dir(root()).output().expect("the binary runs")
+}
+
+#[test]
+fn readme_main_command_writes_a_csv_and_a_chart() {
+    let dir = tempfile::tempdir().unwrap();
+    let (csv, png) = (dir.path().join("fig5.csv"), dir.path().join("fig5.png"));
+    let out = patchboard(&[
+        "run",
+        "patches/fig4-baseline.yaml",
+        "--csv",
+        csv.to_str().unwrap(),
+        "--plot",
+        png.to_str().unwrap(),
+    ]);
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success(), "{stdout}\n{}", String::from_utf8_lossy(&out.stderr));
+    assert!(stdout.contains("overloads: none"), "{stdout}");
+    let text = std::fs::read_to_string(&csv).unwrap();
+    assert!(text.starts_with("t,theta,theta_dot,p_l,z,y,t_h\n"), "{}", &text[..60]);
+    assert_eq!(text.lines().count(), 2002); // header + 0 … 20 s every 10 ms
+    let bytes = std::fs::read(&png).unwrap();
+    assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n");
+    assert!(bytes.len() > 20_000, "the chart has content: {} bytes", bytes.len());
+}
+
+#[test]
+fn a_bad_patch_exits_2_names_the_place_and_writes_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    let csv = dir.path().join("out.csv");
+    let out = patchboard(&["run", "tests/data/err/unknown_input.yaml", "--csv", csv.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(2));
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(stderr.contains("unknown_input.yaml:3:33: component `sum1`: input `int52`"), "{stderr}");
+    assert!(stderr.contains("did you mean `int25`?"));
+    assert!(!csv.exists());
+    assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 0, "no temporary left behind");
+}
+
+#[test]
+fn bad_set_and_bad_run_settings_are_errors_not_panics() {
+    let out = patchboard(&["run", "patches/fig4-baseline.yaml", "--set", "spead_ratio=0.5"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("did you mean `speed_ratio`?"));
+    let out = patchboard(&["run", "patches/fig4-baseline.yaml", "--dt=-1"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("dt must be in (0, t_end]"));
+    let out = patchboard(&["run", "patches/fig4-baseline.yaml", "--set", "speed_ratio=1.2"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(
+        String::from_utf8_lossy(&out.stderr).contains("component `pot_v`: pot computed setting 1.44 is outside [0, 1]")
+    );
+}
+
+#[test]
+fn halt_on_overload_stops_the_communicated_patch_early() {
+    let out = patchboard(&["run", "patches/fig4-as-communicated.yaml", "--halt-on-overload"]);
+    assert_eq!(out.status.code(), Some(3));
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(stdout.contains("halted at t = 0.2"), "{stdout}");
+}
+
+#[test]
+fn check_prints_the_compiled_order() {
+    let out = patchboard(&["check", "patches/fig4-baseline.yaml", "--mod", "patches/mods/fig10-viscous-damping.yaml"]);
+    assert!(out.status.success());
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(stdout.contains("fig10-viscous-damping"), "{stdout}");
+    let pos = |id: &str| {
+        stdout
+            .lines()
+            .position(|l| l.split_whitespace().nth(1) == Some(id))
+            .unwrap_or_else(|| panic!("{id} in {stdout}"))
+    };
+    assert!(pos("sum_d") < pos("sq_d") && pos("sq_d") < pos("mul_q"), "valve flow in order");
+    assert!(pos("int25") > pos("sum_acc"));
+}

@@ -1,0 +1,5 @@
+//! The machine itself: each component against its definition, the solvers against analytic
+//! solutions, stops and events.
+
+mod components;
+mod solvers;

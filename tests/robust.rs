@@ -1,0 +1,54 @@
+//! Whatever text a patch file holds, loading and building it answers with a patch or with
+//! diagnostics, never a panic.
+
+use crate::support::patches;
+use patchboard_engine::{BuildOptions, Machine, RunConfig};
+use patchboard_patch::Patch;
+use proptest::prelude::*;
+
+fn never_panics(text: &str) {
+    // Inside patches/ so that the parameter file resolves and the build is exercised.
+    let path = patches().join("fuzzed.yaml");
+    if let Ok(patch) = Patch::parse(text, &path) {
+        if let Ok(machine) = Machine::build(&patch, &BuildOptions::default()) {
+            let _ = machine.run(&RunConfig { t_end: 0.05, dt: 1e-3, ..RunConfig::default() });
+        }
+    }
+}
+
+fn figure4() -> String {
+    std::fs::read_to_string(patches().join("fig4-baseline.yaml")).unwrap()
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 300, ..ProptestConfig::default() })]
+
+    #[test]
+    fn truncated_patches_never_panic(cut in 0usize..12_000) {
+        let text = figure4();
+        let cut = text.char_indices().map(|(i, _)| i).take_while(|&i| i <= cut).last().unwrap_or(0);
+        never_panics(&text[..cut]);
+    }
+
+    #[test]
+    fn mutated_patches_never_panic(at in 0usize..12_000, with in "[ -~\n:{}\\[\\],*-]{1,6}") {
+        let text = figure4();
+        let at = text.char_indices().map(|(i, _)| i).take_while(|&i| i <= at).last().unwrap_or(0);
+        let mut mutated = text[..at].to_string();
+        mutated.push_str(&with);
+        mutated.push_str(&text[at..]);
+        never_panics(&mutated);
+    }
+
+    #[test]
+    fn random_text_never_panics(text in "[ -~\n]{0,400}") {
+        never_panics(&text);
+    }
+
+    #[test]
+    fn random_structures_never_panic(kind in "(pot|summer|integrator|switch|function|command|dead_zone|limiter|sin|track_hold|sample_hold|constant|divider)",
+                                     key in "(input|inputs|setting|limits|width|control|function|period|value|full_scale_deg|lo|hi)",
+                                     value in "(1|-2|0.5|x|\\[x, y\\]|\\[\\]|\\{\\}|''|\\[1, 2, 3\\]|abs|table)") {
+        never_panics(&format!("components:\n  x: {{kind: {kind}, {key}: {value}}}\n  y: {{kind: constant, value: 0.5}}\npens:\n  - {{id: x, signal: x}}\n"));
+    }
+}
