@@ -1,6 +1,7 @@
 //! patchboard's tests: the examples of what it does.
 
 mod cli;
+mod course;
 mod engine;
 mod errors;
 mod robust;

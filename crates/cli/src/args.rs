@@ -18,12 +18,14 @@ pub enum Command {
     Check(PatchArgs),
     /// Check every pot's setting against its expression and the published table.
     Pots(PotsArgs),
+    /// Run several patches on the same settings: one table of their pens, one chart.
+    Compare(CompareArgs),
     /// List every component kind.
     Kinds,
 }
 
 /// A patch with its modifications and overrides.
-#[derive(Debug, Args)]
+#[derive(Debug, Clone, Args)]
 pub struct PatchArgs {
     /// The patch file (YAML).
     pub patch: PathBuf,
@@ -63,6 +65,21 @@ pub enum MethodArg {
 pub struct RunArgs {
     #[command(flatten)]
     pub patch: PatchArgs,
+    #[command(flatten)]
+    pub run: RunSettings,
+    /// Write the recorder's samples (physical units) here.
+    #[arg(long, value_name = "FILE")]
+    pub csv: Option<PathBuf>,
+    /// Draw the recorder chart (PNG) here.
+    #[arg(long, value_name = "FILE")]
+    pub plot: Option<PathBuf>,
+    #[arg(long, value_enum, default_value_t = Layout::Overlay)]
+    pub layout: Layout,
+}
+
+/// How long and how to step; each overrides the patch's `run:` defaults.
+#[derive(Debug, Clone, Args)]
+pub struct RunSettings {
     /// Problem time to simulate, s (default: the patch's `run.t_end`, else 10).
     #[arg(long, value_name = "S")]
     pub t_end: Option<f64>,
@@ -77,14 +94,49 @@ pub struct RunArgs {
     /// Stop at the first overload.
     #[arg(long)]
     pub halt_on_overload: bool,
-    /// Write the recorder's samples (physical units) here.
-    #[arg(long, value_name = "FILE")]
-    pub csv: Option<PathBuf>,
-    /// Draw the recorder chart (PNG) here.
+}
+
+#[derive(Debug, Args)]
+pub struct CompareArgs {
+    /// The patches to run (each with the --mod and --set given).
+    #[arg(required = true, num_args = 1..)]
+    pub patches: Vec<PathBuf>,
+    #[command(flatten)]
+    pub patch: CompareCommon,
+    #[command(flatten)]
+    pub run: RunSettings,
+    /// The pens to compare (default: every pen of the first patch).
+    #[arg(long = "pen", value_name = "ID")]
+    pub pens: Vec<String>,
+    /// Draw one lane per pen, one trace per patch (PNG).
     #[arg(long, value_name = "FILE")]
     pub plot: Option<PathBuf>,
-    #[arg(long, value_enum, default_value_t = Layout::Overlay)]
-    pub layout: Layout,
+    /// Write the table as CSV.
+    #[arg(long, value_name = "FILE")]
+    pub csv: Option<PathBuf>,
+    /// The chart's title.
+    #[arg(long)]
+    pub title: Option<String>,
+}
+
+/// The overrides `compare` applies to every patch.
+#[derive(Debug, Clone, Args)]
+pub struct CompareCommon {
+    /// A modification applied to every patch (repeatable).
+    #[arg(long = "mod", value_name = "MOD.yaml")]
+    pub mods: Vec<PathBuf>,
+    /// Override a run input or parameter in every patch: NAME=VALUE.
+    #[arg(long = "set", value_name = "NAME=VALUE")]
+    pub sets: Vec<String>,
+    #[arg(long, value_enum, default_value_t = Pots::Settings)]
+    pub pots: Pots,
+}
+
+impl CompareCommon {
+    /// The patch arguments for one of the compared patches.
+    pub fn clone_for(&self, patch: &std::path::Path) -> PatchArgs {
+        PatchArgs { patch: patch.to_path_buf(), mods: self.mods.clone(), sets: self.sets.clone(), pots: self.pots }
+    }
 }
 
 #[derive(Debug, Args)]

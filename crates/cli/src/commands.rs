@@ -1,6 +1,6 @@
 //! Each subcommand: load, call the libraries, print.
 
-use crate::args::{Cli, Command, MethodArg, PatchArgs, Pots, PotsArgs, RunArgs};
+use crate::args::{Cli, Command, MethodArg, PatchArgs, Pots, PotsArgs, RunArgs, RunSettings};
 use crate::{charts, output, Exit};
 use anyhow::Context;
 use patchboard_engine::components::KINDS;
@@ -13,6 +13,7 @@ pub fn dispatch(cli: Cli) -> anyhow::Result<u8> {
         Command::Run(a) => run(&a),
         Command::Check(a) => check(&a),
         Command::Pots(a) => pots(&a),
+        Command::Compare(a) => crate::compare::compare(&a),
         Command::Kinds => {
             for k in KINDS {
                 println!("{:<12} {}", k.name, k.summary);
@@ -87,9 +88,8 @@ fn check(a: &PatchArgs) -> anyhow::Result<u8> {
     Ok(0)
 }
 
-fn run(a: &RunArgs) -> anyhow::Result<u8> {
-    let patch = load_patch(&a.patch)?;
-    let machine = build_machine(&patch, &a.patch)?;
+/// The run settings: the command line over the patch's `run:` defaults over the engine's.
+pub fn run_config(patch: &Patch, a: &RunSettings) -> anyhow::Result<RunConfig> {
     let d = &patch.run;
     let method = match a.method {
         Some(MethodArg::Rk4) => Method::Rk4,
@@ -112,6 +112,13 @@ fn run(a: &RunArgs) -> anyhow::Result<u8> {
         eprintln!("error: {e}");
         return Err(Exit(2).into());
     }
+    Ok(cfg)
+}
+
+fn run(a: &RunArgs) -> anyhow::Result<u8> {
+    let patch = load_patch(&a.patch)?;
+    let machine = build_machine(&patch, &a.patch)?;
+    let cfg = run_config(&patch, &a.run)?;
     let result = machine.run(&cfg).context("the run failed")?;
     summary(&patch, &machine, &cfg, &result);
     if let Some(path) = &a.csv {
@@ -127,7 +134,7 @@ fn run(a: &RunArgs) -> anyhow::Result<u8> {
         )?;
         println!("wrote {}", path.display());
     }
-    Ok(if result.halted && !result.overloads.is_empty() && a.halt_on_overload { 3 } else { 0 })
+    Ok(if result.halted && !result.overloads.is_empty() && a.run.halt_on_overload { 3 } else { 0 })
 }
 
 fn summary(patch: &Patch, machine: &Machine, cfg: &RunConfig, r: &Run) {

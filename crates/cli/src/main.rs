@@ -4,6 +4,7 @@
 mod args;
 mod charts;
 mod commands;
+mod compare;
 mod output;
 
 use clap::Parser;

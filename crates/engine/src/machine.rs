@@ -311,6 +311,10 @@ fn lower(patch: &Patch, blocks: Vec<Block<Input>>, order: &[u32], index: &HashMa
                 h.slot = program.holds.len() as u32;
                 program.holds.push(Hold::Track { input: h.input, control: h.control });
             }
+            Block::Relay(r) => {
+                r.slot = program.holds.len() as u32;
+                program.holds.push(Hold::Relay { inputs: r.inputs.clone(), on: r.on, off: r.off });
+            }
             Block::SampleHold(h) => {
                 h.slot = program.holds.len() as u32;
                 program.holds.push(Hold::Sample { input: h.input, period: h.period });

@@ -28,8 +28,20 @@ pub enum Mode<'a> {
 /// A discrete value a hold block carries from step to step.
 #[derive(Debug, Clone, PartialEq)]
 pub(crate) enum Hold {
-    Track { input: Term, control: Term },
-    Sample { input: Term, period: f64 },
+    Track {
+        input: Term,
+        control: Term,
+    },
+    Sample {
+        input: Term,
+        period: f64,
+    },
+    /// A relay's output, decided after each step from its input sum.
+    Relay {
+        inputs: Vec<Term>,
+        on: f64,
+        off: f64,
+    },
 }
 
 #[derive(Debug, Clone)]
@@ -104,6 +116,8 @@ impl Program {
                 Block::SinCos(s) => s.eval(v),
                 Block::TrackHold(h) => h.eval(v, held),
                 Block::SampleHold(h) => h.eval(held),
+                Block::SSurface(c) => c.eval(v),
+                Block::Relay(r) => held[r.slot as usize],
                 Block::Integrator(_) => unreachable!("integrators are states, not ops"),
             };
             v[*dst as usize] = y;
@@ -159,6 +173,10 @@ impl Program {
             let new = match h {
                 Hold::Track { input, control } if control.read(v) > 0.0 => input.read(v),
                 Hold::Track { .. } => held[k],
+                Hold::Relay { inputs, on, off } => {
+                    let now = if first { -1.0 } else { held[k] };
+                    crate::components::relay::decide(crate::components::sum(inputs, v), *on, *off, now)
+                }
                 Hold::Sample { input, period } => {
                     let phase = tp / period;
                     if first || (phase - phase.round()).abs() < 1e-9 {
@@ -180,7 +198,7 @@ impl Program {
     pub(crate) fn sample_periods(&self) -> impl Iterator<Item = f64> + '_ {
         self.holds.iter().filter_map(|h| match h {
             Hold::Sample { period, .. } => Some(*period),
-            Hold::Track { .. } => None,
+            Hold::Track { .. } | Hold::Relay { .. } => None,
         })
     }
 }

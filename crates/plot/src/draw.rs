@@ -52,8 +52,10 @@ fn lane_range(lane: &crate::Lane) -> (f64, f64) {
     if let Some((a, b)) = lane.range {
         lo = lo.min(a);
         hi = hi.max(b);
-    } else if lo.is_finite() {
-        let pad = 0.08 * (hi - lo).max(1e-9);
+    }
+    if lo.is_finite() {
+        // A little paper beyond the extremes, so a pen at full scale stays inside the lane.
+        let pad = if lane.range.is_some() { 0.04 } else { 0.08 } * (hi - lo).max(1e-9);
         lo -= pad;
         hi += pad;
     }
@@ -124,7 +126,9 @@ pub(crate) fn chart(c: &Chart, path: &Path, width: u32, height: u32) -> Result<(
                     .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], ink.stroke_width(2)));
             }
         }
-        if lane.traces.len() > 1 || c.lanes.len() == 1 {
+        let labels = |l: &crate::Lane| l.traces.iter().map(|t| t.label.clone()).collect::<Vec<_>>();
+        let repeats = i > 0 && labels(lane) == labels(&c.lanes[0]);
+        if (lane.traces.len() > 1 || c.lanes.len() == 1) && !repeats {
             chart
                 .configure_series_labels()
                 .background_style(PAPER.mix(0.9))
@@ -141,6 +145,9 @@ pub(crate) fn chart(c: &Chart, path: &Path, width: u32, height: u32) -> Result<(
 /// Tick labels without trailing noise: 0.5, 35, 1.2e6.
 pub(crate) fn format_tick(v: f64) -> String {
     let a = v.abs();
+    if a < 1e-12 {
+        return "0".into();
+    }
     if a != 0.0 && !(1e-3..1e5).contains(&a) {
         format!("{v:.1e}")
     } else if a >= 100.0 {

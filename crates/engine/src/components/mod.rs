@@ -16,6 +16,8 @@ pub mod integrator;
 pub mod limiter;
 pub mod multiplier;
 pub mod potentiometer;
+pub mod relay;
+pub mod s_surface;
 pub mod sample_hold;
 pub mod sincos;
 pub mod summer;
@@ -32,6 +34,8 @@ pub use integrator::Integrator;
 pub use limiter::Limiter;
 pub use multiplier::Multiplier;
 pub use potentiometer::Potentiometer;
+pub use relay::Relay;
+pub use s_surface::SSurface;
 pub use sample_hold::SampleHold;
 pub use sincos::SinCos;
 pub use summer::Summer;
@@ -82,6 +86,8 @@ pub enum Block<S> {
     SinCos(SinCos<S>),
     TrackHold(TrackHold<S>),
     SampleHold(SampleHold<S>),
+    SSurface(SSurface<S>),
+    Relay(Relay<S>),
 }
 
 impl<S> Block<S> {
@@ -107,20 +113,26 @@ impl<S> Block<S> {
             Block::SinCos(c) => vec![&c.input],
             Block::TrackHold(c) => vec![&c.input, &c.control],
             Block::SampleHold(c) => vec![&c.input],
+            Block::SSurface(c) => vec![&c.error, &c.rate],
+            Block::Relay(c) => c.inputs.iter().collect(),
         }
     }
 
     /// Whether the output depends on the inputs at the same instant. Integrators and
     /// sample-holds do not, so they break loops.
     pub fn feeds_through(&self) -> bool {
-        !matches!(self, Block::Integrator(_) | Block::SampleHold(_))
+        !matches!(self, Block::Integrator(_) | Block::SampleHold(_) | Block::Relay(_))
     }
 
     /// Whether the output is an amplifier's, which overloads beyond ±1 machine unit.
     /// Pots only attenuate; comparators and commands are checked where they are built.
     pub fn can_overload(&self) -> bool {
         match self {
-            Block::Potentiometer(_) | Block::Comparator(_) | Block::Constant(_) => false,
+            Block::Potentiometer(_)
+            | Block::Comparator(_)
+            | Block::Constant(_)
+            | Block::Relay(_)
+            | Block::SSurface(_) => false,
             Block::Summer(s) => s.limits.is_none(),
             _ => true,
         }
@@ -165,6 +177,13 @@ impl<S> Block<S> {
                 Block::TrackHold(TrackHold { input: f(c.input), control: f(c.control), slot: c.slot })
             }
             Block::SampleHold(c) => Block::SampleHold(SampleHold { input: f(c.input), period: c.period, slot: c.slot }),
+            Block::SSurface(c) => Block::SSurface(SSurface { error: f(c.error), rate: f(c.rate), ke: c.ke, kv: c.kv }),
+            Block::Relay(c) => Block::Relay(Relay {
+                inputs: c.inputs.into_iter().map(f).collect(),
+                on: c.on,
+                off: c.off,
+                slot: c.slot,
+            }),
         }
     }
 }
@@ -217,6 +236,16 @@ pub const KINDS: &[Kind] = &[
         name: "track_hold",
         summary: "tracks its input while control > 0, holds otherwise",
         build: track_hold::build,
+    },
+    Kind {
+        name: "relay",
+        summary: "relay with hysteresis: +1 above `on`, −1 below `off`, holds between",
+        build: relay::build,
+    },
+    Kind {
+        name: "s_surface",
+        summary: "S-surface controller: 2/(1 + exp(−k_e·e − k_v·ė)) − 1",
+        build: s_surface::build,
     },
     Kind {
         name: "sample_hold",

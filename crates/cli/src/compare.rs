@@ -1,0 +1,111 @@
+//! `patchboard compare`: several patches run on the same settings, their pens side by side in
+//! one table and on one chart.
+
+use crate::args::CompareArgs;
+use crate::commands::{build_machine, load_patch, run_config};
+use crate::output::write_atomic;
+use patchboard_plot::{Chart, Lane, Trace};
+
+/// What the table reports of one pen in one run.
+#[derive(Debug, Clone, Copy)]
+struct Stats {
+    peak: f64,
+    rms: f64,
+    travel: f64,
+    rises: usize,
+}
+
+fn stats(v: &[f64]) -> Stats {
+    let n = v.len().max(1) as f64;
+    Stats {
+        peak: v.iter().fold(0.0f64, |a, x| a.max(x.abs())),
+        rms: (v.iter().map(|x| x * x).sum::<f64>() / n).sqrt(),
+        travel: v.windows(2).map(|w| (w[1] - w[0]).abs()).sum(),
+        rises: v.windows(2).filter(|w| w[0] <= 0.0 && w[1] > 0.0).count(),
+    }
+}
+
+pub fn compare(a: &CompareArgs) -> anyhow::Result<u8> {
+    let mut runs = Vec::new();
+    for path in &a.patches {
+        let args = a.patch.clone_for(path);
+        let patch = load_patch(&args)?;
+        let machine = build_machine(&patch, &args)?;
+        let cfg = run_config(&patch, &a.run)?;
+        let run = machine.run(&cfg)?;
+        let name = patch.title.clone().unwrap_or_else(|| patch.name.clone());
+        runs.push((patch.name.clone(), name, run));
+    }
+    let pens: Vec<String> = if a.pens.is_empty() {
+        runs[0].2.recording.pens.iter().map(|p| p.id.clone()).collect()
+    } else {
+        a.pens.clone()
+    };
+    println!("{:<28} {:<12} {:>12} {:>12} {:>12} {:>7}  overloads", "run", "pen", "max |x|", "RMS", "travel", "rises");
+    for (name, _, run) in &runs {
+        for pen in &pens {
+            let Some(i) = run.recording.pen(pen) else {
+                anyhow::bail!("run `{name}` has no pen `{pen}`");
+            };
+            let s = stats(&run.recording.physical(i));
+            let unit = &run.recording.pens[i].unit;
+            println!(
+                "{name:<28} {:<12} {:>12} {:>12} {:>12} {:>7}  {}",
+                format!("{pen} [{unit}]"),
+                format!("{:.4}", s.peak),
+                format!("{:.4}", s.rms),
+                format!("{:.2}", s.travel),
+                s.rises,
+                run.overloads.len()
+            );
+        }
+    }
+    println!(
+        "max |x|, RMS over the run; travel = Σ|Δx| between samples; rises = upward crossings of 0 (e.g. gear starts)"
+    );
+    if let Some(path) = &a.plot {
+        let lanes = pens
+            .iter()
+            .map(|pen| {
+                let first = &runs[0].2.recording;
+                let p = &first.pens[first.pen(pen).expect("checked above")];
+                let traces = runs
+                    .iter()
+                    .enumerate()
+                    .map(|(k, (_, title, run))| {
+                        let i = run.recording.pen(pen).expect("checked above");
+                        Trace::new(title.clone(), run.recording.t.clone(), run.recording.physical(i)).ink(k)
+                    })
+                    .collect();
+                Lane::new(format!("{}  [{}]", p.label, p.unit), traces).marks(vec![0.0])
+            })
+            .collect();
+        let chart = Chart { title: a.title.clone().unwrap_or_else(|| "comparison".into()), lanes };
+        chart.write_png(path, 1400, 300 * pens.len().max(1) as u32 + 60)?;
+        println!("wrote {}", path.display());
+    }
+    if let Some(path) = &a.csv {
+        write_atomic(path, |w| {
+            writeln!(w, "run,pen,unit,max_abs,rms,travel,rises,overloads")?;
+            for (name, _, run) in &runs {
+                for pen in &pens {
+                    let i = run.recording.pen(pen).expect("checked above");
+                    let s = stats(&run.recording.physical(i));
+                    let unit = &run.recording.pens[i].unit;
+                    writeln!(
+                        w,
+                        "{name},{pen},{unit},{},{},{},{},{}",
+                        s.peak,
+                        s.rms,
+                        s.travel,
+                        s.rises,
+                        run.overloads.len()
+                    )?;
+                }
+            }
+            Ok(())
+        })?;
+        println!("wrote {}", path.display());
+    }
+    Ok(0)
+}
