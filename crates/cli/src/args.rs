@@ -20,6 +20,10 @@ pub enum Command {
     Pots(PotsArgs),
     /// Run several patches on the same settings: one table of their pens, one chart.
     Compare(CompareArgs),
+    /// From measured recordings to the named cause, the extended patch and its gain.
+    Diagnose(DiagnoseArgs),
+    /// Make a recording set from a patch (with hidden mods), with noise, lag and offsets.
+    Synth(SynthArgs),
     /// List every component kind.
     Kinds,
 }
@@ -149,4 +153,61 @@ pub struct PotsArgs {
     /// Print a JSON array of {pot, expression, computed, setting, published, status, …}.
     #[arg(long)]
     pub json: bool,
+}
+
+#[derive(Debug, Args)]
+pub struct DiagnoseArgs {
+    /// The patch that simulates the recorded system.
+    #[arg(long)]
+    pub patch: PathBuf,
+    #[arg(long = "mod", value_name = "MOD.yaml")]
+    pub mods: Vec<PathBuf>,
+    #[arg(long = "set", value_name = "NAME=VALUE")]
+    pub sets: Vec<String>,
+    #[arg(long, value_enum, default_value_t = Pots::Settings)]
+    pub pots: Pots,
+    /// The recording set: a directory with recordings.yaml and one CSV per run.
+    #[arg(long, value_name = "DIR")]
+    pub data: PathBuf,
+    /// Where the report, the extended patch and the charts go.
+    #[arg(long, value_name = "DIR", default_value = "diagnosis")]
+    pub out: PathBuf,
+    /// Worker threads (default: every core).
+    #[arg(long, value_name = "N")]
+    pub jobs: Option<usize>,
+    /// The hypothesis modifications (default: hypotheses/ beside the patch).
+    #[arg(long, value_name = "DIR")]
+    pub catalogue: Option<PathBuf>,
+}
+
+#[derive(Debug, Args)]
+pub struct SynthArgs {
+    /// The patch to record from (with --mod and --set: the hidden effects).
+    #[arg(long)]
+    pub patch: PathBuf,
+    #[arg(long = "mod", value_name = "MOD.yaml")]
+    pub mods: Vec<PathBuf>,
+    #[arg(long = "set", value_name = "NAME=VALUE")]
+    pub sets: Vec<String>,
+    #[arg(long, value_enum, default_value_t = Pots::Settings)]
+    pub pots: Pots,
+    /// The runs to record: a manifest like recordings.yaml, each run with a `duration`.
+    #[arg(long, value_name = "MANIFEST")]
+    pub runs: PathBuf,
+    #[arg(long, value_name = "DIR")]
+    pub out: PathBuf,
+    /// Gaussian noise, standard deviation as a fraction of full scale (e.g. 0.01).
+    #[arg(long, default_value_t = 0.0)]
+    pub noise: f64,
+    /// First-order recorder lag, s.
+    #[arg(long, default_value_t = 0.0)]
+    pub lag: f64,
+    /// A channel offset in physical units, CH=V (repeatable).
+    #[arg(long = "offset", value_name = "CH=V")]
+    pub offsets: Vec<String>,
+    /// Sampling rate, Hz.
+    #[arg(long, default_value_t = 100.0)]
+    pub rate: f64,
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
 }

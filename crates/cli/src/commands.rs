@@ -14,6 +14,8 @@ pub fn dispatch(cli: Cli) -> anyhow::Result<u8> {
         Command::Check(a) => check(&a),
         Command::Pots(a) => pots(&a),
         Command::Compare(a) => crate::compare::compare(&a),
+        Command::Diagnose(a) => crate::diagnose::diagnose(&a),
+        Command::Synth(a) => crate::diagnose::synth(&a),
         Command::Kinds => {
             for k in KINDS {
                 println!("{:<12} {}", k.name, k.summary);
@@ -50,6 +52,13 @@ pub fn load_patch(a: &PatchArgs) -> anyhow::Result<Patch> {
         return Err(Exit(2).into());
     }
     Ok(patch)
+}
+
+pub fn pot_mode(p: Pots) -> PotMode {
+    match p {
+        Pots::Settings => PotMode::Settings,
+        Pots::Computed => PotMode::Computed,
+    }
 }
 
 pub fn build_machine(patch: &Patch, a: &PatchArgs) -> anyhow::Result<Machine> {

@@ -5,6 +5,7 @@ mod args;
 mod charts;
 mod commands;
 mod compare;
+mod diagnose;
 mod output;
 
 use clap::Parser;

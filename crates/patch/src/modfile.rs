@@ -3,11 +3,11 @@
 //! ```yaml
 //! mod: fig10-viscous-damping
 //! description: negative feedback of θ̇ across integrator 25 through pot 33
-//! inputs:  {a33: 0.005}                       # new run inputs
+//! inputs:  {a33: 0.005}                       # new run inputs (a value already set is kept)
 //! parameters: {rho: {value: 64, unit: lbm/ft^3}}
 //! add:     {pot33: {kind: pot, input: int25, expression: a33}}
 //! connect: {int25: [pot33*10]}                # appended to the inputs of existing components
-//! set:     {pot31: {setting: 0.3}}            # fields of existing components replaced
+//! set:     {pot31: {setting: 0.3}}            # fields of existing components replaced (`~` removes one)
 //! remove:  [sw_friction]
 //! pens:    [{id: t_d, signal: sum40, full_scale: 1e6, unit: in-lbf}]
 //! ```
@@ -55,7 +55,7 @@ impl Patch {
             self.add_parameters(p, &mut diags);
         }
         if let Some(i) = root.get("inputs") {
-            self.read_inputs(i, &mut diags);
+            self.read_inputs(i, false, &mut diags);
         }
         if let Some(remove) = root.get("remove") {
             for item in remove.as_seq().unwrap_or(std::slice::from_ref(remove)) {
@@ -93,6 +93,8 @@ impl Patch {
                 for (k, v) in entries {
                     if k.as_str() == Some("kind") {
                         c.kind = v.as_str().unwrap_or_default().to_string();
+                    } else if v.is_null() {
+                        c.fields.retain(|(key, _)| key.as_str() != k.as_str());
                     } else {
                         c.set_field(k.clone(), v.clone());
                     }

@@ -234,7 +234,7 @@ impl Patch {
             }
         }
         if let Some(inputs) = root.get("inputs") {
-            patch.read_inputs(inputs, &mut diags);
+            patch.read_inputs(inputs, true, &mut diags);
         }
         if let Some(cs) = root.get("components") {
             for (id, body) in expect_map(cs, "`components`", &mut diags).unwrap_or(&[]) {
@@ -332,7 +332,9 @@ impl Patch {
         Err(format!("`{name}` is neither a run input nor a parameter of patch `{}`{hint}", self.name))
     }
 
-    pub(crate) fn read_inputs(&mut self, node: &Node, diags: &mut Diagnostics) {
+    /// Reads `inputs:`; with `replace`, a declaration overrides an existing input of that
+    /// name (a derived patch), else the existing value is kept (a mod declaring what it uses).
+    pub(crate) fn read_inputs(&mut self, node: &Node, replace: bool, diags: &mut Diagnostics) {
         for (k, v) in expect_map(node, "`inputs`", diags).unwrap_or(&[]) {
             let name = match text(k, "a run input name") {
                 Ok(n) => n.to_string(),
@@ -366,7 +368,8 @@ impl Patch {
             };
             let input = RunInput { name, value, unit, description, location: k.location.clone() };
             match self.inputs.iter_mut().find(|i| i.name == input.name) {
-                Some(slot) => *slot = input,
+                Some(slot) if replace => *slot = input,
+                Some(_) => {}
                 None => self.inputs.push(input),
             }
         }

@@ -1,0 +1,8 @@
+mod: valve_dead_band
+title: "Valve dead band: the spool's overlap differs from db = 0.05"
+description: The main-stage spool laps the ports by more or less than Table I's dead band, so small errors move no oil.
+inputs:
+  vdb_db: {default: 0.05, unit: "1", description: "dead band, fraction of z_max"}
+set:
+  pot6: {setting: ~, expression: vdb_db}
+  pot7: {setting: ~, expression: vdb_db}
