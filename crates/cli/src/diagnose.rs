@@ -67,7 +67,12 @@ pub fn diagnose(a: &DiagnoseArgs) -> anyhow::Result<u8> {
         writeln!(w, "{}", serde_json::to_string_pretty(&json).map_err(std::io::Error::other)?)
     })?;
     write_atomic(&a.out.join("report.md"), |w| w.write_all(report::markdown(&d, &set, &sentences).as_bytes()))?;
-    let sources = report::Sources { patch: a.patch.clone(), mods: a.mods.clone(), catalogue };
+    let sources = report::Sources {
+        title: patch.title.clone().unwrap_or_else(|| patch.name.clone()),
+        patch: a.patch.clone(),
+        mods: a.mods.clone(),
+        catalogue,
+    };
     write_atomic(&a.out.join("extended.yaml"), |w| {
         w.write_all(report::extended_yaml(&d, &sources, &a.out).as_bytes())
     })?;

@@ -155,6 +155,12 @@ impl LeastSquaresProblem<f64, Dyn, Dyn> for Problem<'_> {
 
 /// Fits `model` to `runs`, starting from `start` (physical units; `None`: a scan of the box).
 pub fn fit(model: &Model, runs: &[Measured], start: Option<&[f64]>) -> Result<Fit, SimError> {
+    fit_with(model, runs, start, 12)
+}
+
+/// As [`fit`], with the Levenberg–Marquardt budget given (iterations per parameter, about):
+/// a refit that starts at a nearby optimum needs only a few.
+pub fn fit_with(model: &Model, runs: &[Measured], start: Option<&[f64]>, patience: usize) -> Result<Fit, SimError> {
     let params = model.params();
     let to_u =
         |v: &[f64]| DVector::from_iterator(v.len(), params.iter().zip(v).map(|((_, p), v)| (v - p.lo) / (p.hi - p.lo)));
@@ -174,7 +180,7 @@ pub fn fit(model: &Model, runs: &[Measured], start: Option<&[f64]>) -> Result<Fi
             model.hypotheses.iter().map(|h| h.id).collect::<Vec<_>>()
         )));
     }
-    let (problem, _report) = LevenbergMarquardt::new().with_patience(12).with_stepbound(0.5).minimize(problem);
+    let (problem, _report) = LevenbergMarquardt::new().with_patience(patience).with_stepbound(0.5).minimize(problem);
     let values = problem.values(&problem.u);
     let jac = problem.jacobian();
     finish(model, runs, &values, problem.evaluations.into_inner(), jac)

@@ -13,6 +13,8 @@ use std::path::{Path, PathBuf};
 
 /// Where the patch came from, for `extended.yaml`.
 pub struct Sources {
+    /// The patch's title, for the extended patch's.
+    pub title: String,
     pub patch: PathBuf,
     pub mods: Vec<PathBuf>,
     pub catalogue: PathBuf,

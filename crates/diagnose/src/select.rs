@@ -1,7 +1,7 @@
 //! Selection: every hypothesis fitted and ranked by BIC and by leave-one-run-out prediction
 //! error; effects added greedily while they pay; the verdict.
 
-use crate::fit::{fit, Fit};
+use crate::fit::{fit, fit_with, Fit};
 use crate::hypotheses::{self, Hypothesis, CATALOGUE};
 use crate::recordings::{Measured, RecordingSet};
 use crate::simulate::{Model, SimError};
@@ -72,7 +72,8 @@ pub struct Diagnosis {
 }
 
 /// Leave-one-run-out: each run predicted by the model fitted to the others (its parameters
-/// and its offsets). Returns the normalised RMS error per channel.
+/// and its offsets). Each refit starts at the all-runs optimum `start`, so a short
+/// Levenberg–Marquardt budget suffices. Returns the normalised RMS error per channel.
 pub fn holdout(model: &Model, runs: &[Measured], start: &[f64]) -> Result<BTreeMap<String, f64>, SimError> {
     if runs.len() < 2 {
         return Ok(BTreeMap::new());
@@ -84,7 +85,7 @@ pub fn holdout(model: &Model, runs: &[Measured], start: &[f64]) -> Result<BTreeM
         .map(|i| {
             let train: Vec<Measured> =
                 runs.iter().enumerate().filter(|(j, _)| *j != i).map(|(_, r)| r.clone()).collect();
-            let f = fit(model, &train, (!start.is_empty()).then_some(start))?;
+            let f = fit_with(model, &train, (!start.is_empty()).then_some(start), 3)?;
             let test = std::slice::from_ref(&runs[i]);
             let pred = model.simulate(test, &f.values)?;
             let mut out = Vec::new();
