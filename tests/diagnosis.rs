@@ -269,3 +269,34 @@ fn the_command_line_walk_through_writes_the_report() {
         .unwrap();
     assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
 }
+
+/// Every hypothesis, at the value where its effect vanishes, leaves the patch exactly as it is
+/// (pots computed, so that a hypothesis re-deriving a pot from its expression agrees).
+#[test]
+fn every_hypothesis_is_neutral_at_its_neutral_value() {
+    use patchboard_diagnose::hypotheses::CATALOGUE;
+    use patchboard_diagnose::simulate::Model;
+    let base = load(&patches().join("fig4-baseline.yaml"), &[], &[]);
+    let m = manifest(&[0.6], &["theta", "theta_dot", "p_l"]);
+    let set =
+        synth(&base, &m, &SynthOptions { rate: 50.0, pots: PotMode::Computed, ..SynthOptions::default() }).unwrap();
+    let reference = Model::new(&base, &[], &patches().join("hypotheses"), PotMode::Computed)
+        .unwrap()
+        .simulate(&set.runs, &[])
+        .unwrap();
+    for h in CATALOGUE {
+        let model = Model::new(&base, &[h], &patches().join("hypotheses"), PotMode::Computed).unwrap();
+        let neutral: Vec<f64> = h.params.iter().map(|p| p.neutral).collect();
+        let pred = model.simulate(&set.runs, &neutral).unwrap();
+        for (c, y) in &reference[0] {
+            let worst = y.iter().zip(&pred[0][c]).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+            assert!(worst < 1e-9 * patchboard_diagnose::fit::full_scale(c), "{}: {c} moves by {worst}", h.id);
+        }
+        let moved: Vec<f64> =
+            h.params.iter().map(|p| p.neutral + 0.3 * (p.hi - p.lo)).map(|v| v.min(h.params[0].hi)).collect();
+        let pred = model.simulate(&set.runs, &moved).unwrap();
+        let change =
+            reference[0]["theta_dot"].iter().zip(&pred[0]["theta_dot"]).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+        assert!(change > 1e-3, "{}: moving its parameter changes nothing", h.id);
+    }
+}

@@ -33,6 +33,13 @@ pub enum Command {
 pub struct PatchArgs {
     /// The patch file (YAML).
     pub patch: PathBuf,
+    #[command(flatten)]
+    pub over: Overrides,
+}
+
+/// What is changed in a patch before it is built.
+#[derive(Debug, Clone, Args)]
+pub struct Overrides {
     /// A modification to apply (repeatable, in order).
     #[arg(long = "mod", value_name = "MOD.yaml")]
     pub mods: Vec<PathBuf>,
@@ -43,6 +50,13 @@ pub struct PatchArgs {
     /// Which pot number to use: the dial settings, or the evaluated expressions.
     #[arg(long, value_enum, default_value_t = Pots::Settings)]
     pub pots: Pots,
+}
+
+impl Overrides {
+    /// These overrides on a given patch.
+    pub fn on(&self, patch: &std::path::Path) -> PatchArgs {
+        PatchArgs { patch: patch.to_path_buf(), over: self.clone() }
+    }
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -105,8 +119,9 @@ pub struct CompareArgs {
     /// The patches to run (each with the --mod and --set given).
     #[arg(required = true, num_args = 1..)]
     pub patches: Vec<PathBuf>,
+    /// Applied to every patch.
     #[command(flatten)]
-    pub patch: CompareCommon,
+    pub over: Overrides,
     #[command(flatten)]
     pub run: RunSettings,
     /// The pens to compare (default: every pen of the first patch).
@@ -123,49 +138,13 @@ pub struct CompareArgs {
     pub title: Option<String>,
 }
 
-/// The overrides `compare` applies to every patch.
-#[derive(Debug, Clone, Args)]
-pub struct CompareCommon {
-    /// A modification applied to every patch (repeatable).
-    #[arg(long = "mod", value_name = "MOD.yaml")]
-    pub mods: Vec<PathBuf>,
-    /// Override a run input or parameter in every patch: NAME=VALUE.
-    #[arg(long = "set", value_name = "NAME=VALUE")]
-    pub sets: Vec<String>,
-    #[arg(long, value_enum, default_value_t = Pots::Settings)]
-    pub pots: Pots,
-}
-
-impl CompareCommon {
-    /// The patch arguments for one of the compared patches.
-    pub fn clone_for(&self, patch: &std::path::Path) -> PatchArgs {
-        PatchArgs { patch: patch.to_path_buf(), mods: self.mods.clone(), sets: self.sets.clone(), pots: self.pots }
-    }
-}
-
-#[derive(Debug, Args)]
-pub struct PotsArgs {
-    #[command(flatten)]
-    pub patch: PatchArgs,
-    /// The published pot table (default: table2.yaml beside the patch, if there is one).
-    #[arg(long, value_name = "FILE")]
-    pub table: Option<PathBuf>,
-    /// Print a JSON array of {pot, expression, computed, setting, published, status, …}.
-    #[arg(long)]
-    pub json: bool,
-}
-
 #[derive(Debug, Args)]
 pub struct DiagnoseArgs {
     /// The patch that simulates the recorded system.
     #[arg(long)]
     pub patch: PathBuf,
-    #[arg(long = "mod", value_name = "MOD.yaml")]
-    pub mods: Vec<PathBuf>,
-    #[arg(long = "set", value_name = "NAME=VALUE")]
-    pub sets: Vec<String>,
-    #[arg(long, value_enum, default_value_t = Pots::Settings)]
-    pub pots: Pots,
+    #[command(flatten)]
+    pub over: Overrides,
     /// The recording set: a directory with recordings.yaml and one CSV per run.
     #[arg(long, value_name = "DIR")]
     pub data: PathBuf,
@@ -185,12 +164,8 @@ pub struct SynthArgs {
     /// The patch to record from (with --mod and --set: the hidden effects).
     #[arg(long)]
     pub patch: PathBuf,
-    #[arg(long = "mod", value_name = "MOD.yaml")]
-    pub mods: Vec<PathBuf>,
-    #[arg(long = "set", value_name = "NAME=VALUE")]
-    pub sets: Vec<String>,
-    #[arg(long, value_enum, default_value_t = Pots::Settings)]
-    pub pots: Pots,
+    #[command(flatten)]
+    pub over: Overrides,
     /// The runs to record: a manifest like recordings.yaml, each run with a `duration`.
     #[arg(long, value_name = "MANIFEST")]
     pub runs: PathBuf,
@@ -210,4 +185,16 @@ pub struct SynthArgs {
     pub rate: f64,
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
+}
+
+#[derive(Debug, Args)]
+pub struct PotsArgs {
+    #[command(flatten)]
+    pub patch: PatchArgs,
+    /// The published pot table (default: table2.yaml beside the patch, if there is one).
+    #[arg(long, value_name = "FILE")]
+    pub table: Option<PathBuf>,
+    /// Print a JSON array of {pot, expression, computed, setting, published, status, …}.
+    #[arg(long)]
+    pub json: bool,
 }

@@ -31,14 +31,14 @@ pub fn load_patch(a: &PatchArgs) -> anyhow::Result<Patch> {
         eprintln!("{d}");
         Exit(2)
     })?;
-    for m in &a.mods {
+    for m in &a.over.mods {
         patch.apply_mod(m).map_err(|d| {
             eprintln!("{d}");
             Exit(2)
         })?;
     }
     let mut bad = false;
-    for s in &a.sets {
+    for s in &a.over.sets {
         let result = match s.split_once('=') {
             Some((name, value)) => patch.set(name.trim(), value.trim()),
             None => Err(format!("`--set {s}` must read NAME=VALUE")),
@@ -62,7 +62,7 @@ pub fn pot_mode(p: Pots) -> PotMode {
 }
 
 pub fn build_machine(patch: &Patch, a: &PatchArgs) -> anyhow::Result<Machine> {
-    let pots = match a.pots {
+    let pots = match a.over.pots {
         Pots::Settings => PotMode::Settings,
         Pots::Computed => PotMode::Computed,
     };

@@ -28,7 +28,7 @@ fn stats(v: &[f64]) -> Stats {
 pub fn compare(a: &CompareArgs) -> anyhow::Result<u8> {
     let mut runs = Vec::new();
     for path in &a.patches {
-        let args = a.patch.clone_for(path);
+        let args = a.over.on(path);
         let patch = load_patch(&args)?;
         let machine = build_machine(&patch, &args)?;
         let cfg = run_config(&patch, &a.run)?;

@@ -1,6 +1,6 @@
 //! `patchboard diagnose` and `patchboard synth`.
 
-use crate::args::{DiagnoseArgs, PatchArgs, SynthArgs};
+use crate::args::{DiagnoseArgs, SynthArgs};
 use crate::commands::{load_patch, pot_mode};
 use crate::output::write_atomic;
 use crate::Exit;
@@ -18,7 +18,7 @@ pub fn diagnose(a: &DiagnoseArgs) -> anyhow::Result<u8> {
             .build_global()
             .context("cannot set the number of jobs")?;
     }
-    let pa = PatchArgs { patch: a.patch.clone(), mods: a.mods.clone(), sets: a.sets.clone(), pots: a.pots };
+    let pa = a.over.on(&a.patch);
     let patch = load_patch(&pa)?;
     let set = RecordingSet::load(&a.data).map_err(|e| {
         eprintln!("{e}");
@@ -46,7 +46,7 @@ pub fn diagnose(a: &DiagnoseArgs) -> anyhow::Result<u8> {
     };
     let opts = Options {
         catalogue: catalogue.clone(),
-        pots: pot_mode(a.pots),
+        pots: pot_mode(a.over.pots),
         threshold: 10.0,
         ambiguity: 6.0,
         progress: &progress,
@@ -70,7 +70,7 @@ pub fn diagnose(a: &DiagnoseArgs) -> anyhow::Result<u8> {
     let sources = report::Sources {
         title: patch.title.clone().unwrap_or_else(|| patch.name.clone()),
         patch: a.patch.clone(),
-        mods: a.mods.clone(),
+        mods: a.over.mods.clone(),
         catalogue,
     };
     write_atomic(&a.out.join("extended.yaml"), |w| {
@@ -111,7 +111,7 @@ pub fn diagnose(a: &DiagnoseArgs) -> anyhow::Result<u8> {
 }
 
 pub fn synth(a: &SynthArgs) -> anyhow::Result<u8> {
-    let pa = PatchArgs { patch: a.patch.clone(), mods: a.mods.clone(), sets: a.sets.clone(), pots: a.pots };
+    let pa = a.over.on(&a.patch);
     let patch = load_patch(&pa)?;
     let text = std::fs::read_to_string(&a.runs).with_context(|| format!("cannot read {}", a.runs.display()))?;
     let manifest: Manifest = serde_yaml::from_str(&text).map_err(|e| {
@@ -135,7 +135,8 @@ pub fn synth(a: &SynthArgs) -> anyhow::Result<u8> {
         eprintln!("error: --rate must be positive, --noise and --lag not negative");
         return Err(Exit(2).into());
     }
-    let opts = SynthOptions { noise: a.noise, lag: a.lag, offsets, rate: a.rate, seed: a.seed, pots: pot_mode(a.pots) };
+    let opts =
+        SynthOptions { noise: a.noise, lag: a.lag, offsets, rate: a.rate, seed: a.seed, pots: pot_mode(a.over.pots) };
     let set = patchboard_diagnose::synth(&patch, &manifest, &opts)?;
     set.write(&a.out).with_context(|| format!("cannot write the recording set to {}", a.out.display()))?;
     println!(

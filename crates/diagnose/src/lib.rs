@@ -8,6 +8,14 @@
 //! missing, or which two it cannot tell apart. [`report`] writes `report.json`, `report.md`,
 //! `extended.yaml` and the charts. [`synth`] makes recording sets from a patch for tests and
 //! experiment planning. Everything runs through the public API of the engine.
+//!
+//! ```
+//! use patchboard_diagnose::hypotheses::{find, separating_experiment, CATALOGUE};
+//! let h = find("rate_damping_speed").unwrap();
+//! assert_eq!(h.params[0].name, "c0");
+//! assert!(CATALOGUE.iter().all(|h| h.params.iter().all(|p| p.lo <= p.neutral && p.neutral <= p.hi)));
+//! assert!(separating_experiment("rate_damping", "rate_damping_speed").contains("second ship speed"));
+//! ```
 
 pub mod fit;
 pub mod hypotheses;

@@ -138,17 +138,6 @@ pub fn first_order_lag(y: &mut [f64], h: f64, tau: f64) {
 
 /// Linear interpolation of (ts, ys) at `at` (held flat outside).
 pub fn interpolate(ts: &[f64], ys: &[f64], at: &[f64]) -> Vec<f64> {
-    at.iter()
-        .map(|&t| {
-            let n = ts.partition_point(|&x| x <= t);
-            if n == 0 {
-                ys[0]
-            } else if n >= ts.len() {
-                ys[ts.len() - 1]
-            } else {
-                let (t0, t1) = (ts[n - 1], ts[n]);
-                ys[n - 1] + (ys[n] - ys[n - 1]) * (t - t0) / (t1 - t0)
-            }
-        })
-        .collect()
+    let points: Vec<(f64, f64)> = ts.iter().copied().zip(ys.iter().copied()).collect();
+    at.iter().map(|&t| patchboard_patch::signal::piecewise_linear(&points, t)).collect()
 }

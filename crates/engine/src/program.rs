@@ -73,6 +73,11 @@ impl Program {
         self.signals
     }
 
+    /// How many blocks one evaluation computes (after folding pots and inverters).
+    pub fn op_count(&self) -> usize {
+        self.ops.len()
+    }
+
     /// Initial state: every integrator's output starts at −IC.
     pub fn initial_state(&self) -> Vec<f64> {
         self.states.iter().map(|(_, i)| -i.ic).collect()
@@ -200,12 +205,5 @@ impl Program {
             Hold::Sample { period, .. } => Some(*period),
             Hold::Track { .. } | Hold::Relay { .. } => None,
         })
-    }
-}
-
-impl Program {
-    /// How many blocks one evaluation computes (after folding pots and inverters).
-    pub fn op_count(&self) -> usize {
-        self.ops.len()
     }
 }

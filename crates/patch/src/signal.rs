@@ -17,6 +17,19 @@ pub enum TimeFunction {
     Ramp(Vec<(f64, f64)>),
 }
 
+/// Straight lines through `points` (sorted by x), held flat outside them.
+pub fn piecewise_linear(points: &[(f64, f64)], x: f64) -> f64 {
+    let n = points.partition_point(|&(xi, _)| xi <= x);
+    if n == 0 {
+        points[0].1
+    } else if n == points.len() {
+        points[n - 1].1
+    } else {
+        let ((x0, y0), (x1, y1)) = (points[n - 1], points[n]);
+        y0 + (y1 - y0) * (x - x0) / (x1 - x0)
+    }
+}
+
 impl TimeFunction {
     pub fn at(&self, t: f64) -> f64 {
         match self {
@@ -29,18 +42,7 @@ impl TimeFunction {
                     points[n - 1].1
                 }
             }
-            TimeFunction::Ramp(points) => {
-                let n = points.partition_point(|&(ti, _)| ti <= t);
-                if n == 0 {
-                    points[0].1
-                } else if n == points.len() {
-                    points[n - 1].1
-                } else {
-                    let (t0, v0) = points[n - 1];
-                    let (t1, v1) = points[n];
-                    v0 + (v1 - v0) * (t - t0) / (t1 - t0)
-                }
-            }
+            TimeFunction::Ramp(points) => piecewise_linear(points, t),
         }
     }
 

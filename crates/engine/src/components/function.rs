@@ -42,17 +42,7 @@ impl Function {
             Function::SignedSqrt => u.signum() * u.abs().sqrt(),
             Function::XAbsX => u * u.abs(),
             Function::Square => u * u,
-            Function::Table(p) => {
-                let n = p.partition_point(|&(x, _)| x <= u);
-                if n == 0 {
-                    p[0].1
-                } else if n == p.len() {
-                    p[n - 1].1
-                } else {
-                    let ((x0, y0), (x1, y1)) = (p[n - 1], p[n]);
-                    y0 + (y1 - y0) * (u - x0) / (x1 - x0)
-                }
-            }
+            Function::Table(p) => patchboard_patch::signal::piecewise_linear(p, u),
         }
     }
 }
