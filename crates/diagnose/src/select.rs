@@ -240,7 +240,8 @@ pub fn diagnose(base: &Patch, set: &RecordingSet, opts: &Options) -> Result<Diag
     let left = mean(&current.nrmse);
     let floor =
         mean(&noise.iter().filter(|(c, _)| current.nrmse.contains_key(*c)).map(|(c, v)| (c.clone(), *v)).collect());
-    let partial = (!causes.is_empty() && left > 2.0 * floor).then(|| {
+    // A right model leaves the noise (in-sample error ≈ noise); a quarter more is structure left over.
+    let partial = (!causes.is_empty() && left > 1.25 * floor).then(|| {
         format!(
             "the extended patch still leaves {:.2} % of full scale where the noise is about {:.2} %: the effect is {} only in part, or not exactly in the form the catalogue has",
             100.0 * left,
