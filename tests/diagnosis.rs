@@ -307,7 +307,12 @@ fn every_hypothesis_is_neutral_at_its_neutral_value() {
 fn an_effect_outside_the_catalogue_gives_a_partial_fit() {
     let mods = [root().join("tests/data/hidden/spool_gain.yaml")];
     let patch = load(&patches().join("fig4-baseline.yaml"), &mods, &[]);
-    let set = synth(&patch, &manifest(&[1.0, 0.6], &["theta", "theta_dot", "p_l"]), &SynthOptions { noise: 0.01, rate: 50.0, seed: 6, ..SynthOptions::default() }).unwrap();
+    let set = synth(
+        &patch,
+        &manifest(&[1.0, 0.6], &["theta", "theta_dot", "p_l"]),
+        &SynthOptions { noise: 0.01, rate: 50.0, seed: 6, ..SynthOptions::default() },
+    )
+    .unwrap();
     let d = run_diagnosis(&set);
     assert_ne!(d.verdict, Verdict::Consistent);
     let partial = d.partial.as_deref().expect("the fit is partial");

@@ -11,8 +11,7 @@ use std::path::Path;
 fn messages(name: &str) -> String {
     let dir = root().join("tests/data/err");
     let top = root().canonicalize().unwrap();
-    let result = if let Some(stem) = name.strip_suffix(".mod") {
-        let _ = stem;
+    let result = if name.ends_with(".mod") {
         Patch::load(&dir.join("base.yaml")).and_then(|mut p| p.apply_mod(&dir.join(format!("{name}.yaml"))).map(|_| p))
     } else {
         Patch::load(&dir.join(format!("{name}.yaml")))

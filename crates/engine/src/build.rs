@@ -112,13 +112,18 @@ impl Ctx<'_> {
             }
         }
         let mut out = Vec::new();
+        let mut unreadable = false;
         for n in nodes {
             match Input::parse(n) {
                 Ok(i) => out.push(i),
-                Err(d) => self.diags.push(d.component(self.component.id.clone())),
+                Err(d) => {
+                    unreadable = true;
+                    self.diags.push(d.component(self.component.id.clone()));
+                }
             }
         }
-        if out.len() < min && !self.diags.0.iter().any(|d| d.component.as_deref() == Some(self.id())) {
+        // An input that could not be read is reported already; do not also call it missing.
+        if out.len() < min && !unreadable {
             let kind = self.component.kind.clone();
             self.error(
                 None,

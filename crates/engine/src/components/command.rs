@@ -65,22 +65,12 @@ pub fn build(ctx: &mut Ctx) -> Option<Block<Input>> {
             }
         }
     } else if let Some(node) = ctx.field("steps").or(ctx.field("ramp")).cloned() {
-        let key = if ctx.field("steps").is_some() { "steps" } else { "ramp" };
-        let mut wrapper = patchboard_patch::yaml::Node {
-            value: patchboard_patch::yaml::Value::Map(vec![]),
-            location: node.location.clone(),
-        };
-        let key_node = patchboard_patch::yaml::Node {
-            value: patchboard_patch::yaml::Value::Scalar { text: key.into(), quoted: false },
-            location: node.location.clone(),
-        };
-        wrapper.value = patchboard_patch::yaml::Value::Map(vec![(key_node, node)]);
-        match TimeFunction::from_node(&wrapper, "the command") {
-            Ok(f) => f,
+        let steps = ctx.field("steps").is_some();
+        match patchboard_patch::fields::breakpoints(&node, if steps { "`steps`" } else { "`ramp`" }) {
+            Ok(p) if steps => TimeFunction::Steps(p),
+            Ok(p) => TimeFunction::Ramp(p),
             Err(d) => {
-                for x in d.0 {
-                    ctx.diags.push(x.component(ctx.component.id.clone()));
-                }
+                ctx.diags.push(d.component(ctx.component.id.clone()));
                 return None;
             }
         }
