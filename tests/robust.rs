@@ -52,3 +52,17 @@ proptest! {
         never_panics(&format!("components:\n  x: {{kind: {kind}, {key}: {value}}}\n  y: {{kind: constant, value: 0.5}}\npens:\n  - {{id: x, signal: x}}\n"));
     }
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 200, ..ProptestConfig::default() })]
+
+    /// Whatever a recording's CSV or manifest holds, loading it answers with a set or an error.
+    #[test]
+    fn random_recordings_never_panic(csv in "[ -~\n,]{0,300}", manifest_tail in "[ -~\n:{}\\[\\],]{0,60}") {
+        let dir = tempfile::tempdir().unwrap();
+        std::fs::write(dir.path().join("a.csv"), format!("t,theta\n{csv}")).unwrap();
+        let manifest = format!("units: {{t: s}}\nruns:\n  - name: a\n    file: a.csv\n    command: {{steps: [[0.5, 35.0]]}}\n{manifest_tail}");
+        std::fs::write(dir.path().join("recordings.yaml"), manifest).unwrap();
+        let _ = patchboard_diagnose::RecordingSet::load(dir.path());
+    }
+}
