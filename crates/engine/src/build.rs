@@ -216,6 +216,32 @@ impl Ctx<'_> {
         }
     }
 
+    /// Optional `limits: [lo, hi]` with lo < hi, and within ±1 when `full_scale`: `Some(None)`
+    /// when absent, `None` when written wrong (the diagnostic is recorded), as every reader here.
+    pub fn limits(&mut self, full_scale: bool) -> Option<Option<(f64, f64)>> {
+        let present = self.field("limits").is_some();
+        match self.numbers("limits") {
+            Some(l) if l.len() == 2 && l[0] < l[1] && (!full_scale || (l[0] >= -1.0 && l[1] <= 1.0)) => {
+                Some(Some((l[0], l[1])))
+            }
+            Some(_) => {
+                let at = self.field("limits").cloned();
+                let (what, help) = if full_scale {
+                    (
+                        "`limits` must be [lo, hi] with −1 ≤ lo < hi ≤ 1",
+                        "a feedback limiter bounds the output within full scale",
+                    )
+                } else {
+                    ("`limits` must be [lo, hi] with lo < hi", "for example `limits: [-1, 1]`")
+                };
+                self.error(at.as_ref(), what, Some(help.into()));
+                None
+            }
+            None if present => None,
+            None => Some(None),
+        }
+    }
+
     pub fn text(&mut self, key: &str) -> Option<String> {
         self.component.field(key).and_then(|n| n.as_str()).map(str::to_string)
     }

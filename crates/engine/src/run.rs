@@ -197,18 +197,18 @@ fn run_rk4(sim: &mut Sim) -> Result<(f64, bool), RunError> {
 }
 
 /// Modes that agree with the signals they produce (a comparator feeding another settles).
-fn settle_modes(p: &Program, t: f64, x: &[f64], w: &mut Work, modes: &mut Modes, held: &[f64]) {
-    let mut live = modes.clone();
+/// `live` is scratch space, so that no step allocates.
+fn settle_modes(p: &Program, t: f64, x: &[f64], w: &mut Work, modes: &mut Modes, live: &mut Modes, held: &[f64]) {
     for _ in 0..=p.comparators + p.state_count() {
         {
             let Work { v, k, .. } = w;
             p.eval(t, t, x, v, &mut k[0], Mode::Frozen(modes), held);
         }
-        p.live_modes(x, &w.v, &mut live);
-        if live == *modes {
+        p.live_modes(x, &w.v, live);
+        if *live == *modes {
             return;
         }
-        std::mem::swap(modes, &mut live);
+        std::mem::swap(modes, live);
     }
 }
 
@@ -230,11 +230,11 @@ fn run_dopri(sim: &mut Sim) -> Result<(f64, bool), RunError> {
         p.eval(t, t, &sim.x, v, &mut dx, Mode::Live(&free), &sim.held);
     }
     p.live_modes(&sim.x, &sim.w.v, &mut modes);
-    settle_modes(p, t, &sim.x, &mut sim.w, &mut modes, &sim.held);
+    let mut live = modes.clone();
+    settle_modes(p, t, &sim.x, &mut sim.w, &mut modes, &mut live, &sim.held);
     if sim.settle(t, Mode::Frozen(&modes), &stops, true) {
         return Ok((t, true));
     }
-    let mut live = modes.clone();
     let mut before = modes.clone();
     let mut x0 = sim.x.clone();
     let mut xe = sim.x.clone();
@@ -286,7 +286,7 @@ fn run_dopri(sim: &mut Sim) -> Result<(f64, bool), RunError> {
         if event {
             p.live_modes(&sim.x, &sim.w.v, &mut modes);
         }
-        settle_modes(p, t, &sim.x, &mut sim.w, &mut modes, &sim.held);
+        settle_modes(p, t, &sim.x, &mut sim.w, &mut modes, &mut live, &sim.held);
         if before != modes {
             sim.log_changes(t, &before, &modes);
         }

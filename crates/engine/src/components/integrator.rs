@@ -46,20 +46,7 @@ pub fn build(ctx: &mut Ctx) -> Option<Block<Input>> {
     ctx.keys(&["input", "inputs", "ic", "limits", "description"]);
     let inputs = ctx.inputs(1);
     let ic = ctx.number("ic", Some(0.0))?;
-    let limits = match ctx.numbers("limits") {
-        Some(l) if l.len() == 2 && l[0] < l[1] => Some((l[0], l[1])),
-        Some(_) => {
-            let at = ctx.field("limits").cloned();
-            ctx.error(
-                at.as_ref(),
-                "`limits` must be [lo, hi] with lo < hi",
-                Some("for example `limits: [-1, 1]`".into()),
-            );
-            return None;
-        }
-        None if ctx.field("limits").is_some() => return None,
-        None => None,
-    };
+    let limits = ctx.limits(false)?;
     if let Some((lo, hi)) = limits {
         if !(lo..=hi).contains(&-ic) {
             ctx.error(

@@ -37,20 +37,7 @@ pub fn build(ctx: &mut Ctx) -> Option<Block<Input>> {
     ctx.keys(&["input", "inputs", "feedback", "limits", "description"]);
     let inputs = ctx.inputs(1);
     let feedback = ctx.field("feedback").map(|n| (n.as_str().unwrap_or_default().to_string(), n.location.clone()));
-    let limits = match ctx.numbers("limits") {
-        Some(l) if l.len() == 2 && l[0] < l[1] && l[0] >= -1.0 && l[1] <= 1.0 => Some((l[0], l[1])),
-        Some(_) => {
-            let at = ctx.field("limits").cloned();
-            ctx.error(
-                at.as_ref(),
-                "`limits` must be [lo, hi] with −1 ≤ lo < hi ≤ 1",
-                Some("a feedback limiter bounds the output within full scale".into()),
-            );
-            return None;
-        }
-        None if ctx.field("limits").is_some() => return None,
-        None => None,
-    };
+    let limits = ctx.limits(true)?;
     (!inputs.is_empty()).then_some(Block::Summer(Summer { inputs, scale: 1.0, limits, feedback }))
 }
 
