@@ -4,6 +4,7 @@
 //! at 50 Hz unless a test needs otherwise, seeded noise of 0.5–2 % of full scale) so the
 //! suite stays well inside CI's budget.
 
+mod course;
 mod format;
 mod found;
 mod pots;
@@ -79,6 +80,9 @@ pub fn run_with(set: &RecordingSet, nuisances: Nuisances, patch: &str) -> Diagno
     println!("{}", patchboard_diagnose::report::verdict_text(&d, &base));
     for r in d.ranking.iter().take(6) {
         println!("  {:<24} ΔBIC {:>10.1}  {:?}", r.hypothesis.id, r.delta_bic, r.fit.values);
+    }
+    for f in d.effects() {
+        println!("  effect {:<24} buys {:.3} σ", f.hypothesis.id, f.share);
     }
     println!("  {:.0} simulations of the set", d.simulations);
     d

@@ -300,12 +300,20 @@ pub struct DiagnoseArgs {
     /// best explanation supports (auto).
     #[arg(long, value_enum, default_value_t = OffsetsArg::Auto)]
     pub offsets: OffsetsArg,
-    /// Allow a slow linear drift per run and channel.
-    #[arg(long)]
-    pub drift: bool,
+    /// A slow linear drift per run and channel: allowed, refused, or whichever the best
+    /// explanation supports (auto).
+    #[arg(long, value_enum, default_value_t = DriftArg::Auto)]
+    pub drift: DriftArg,
     /// How many of the pots the screen finds most suspect are fitted (0: no pot screen).
     #[arg(long, value_name = "N", default_value_t = 3)]
     pub pots_fitted: usize,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum DriftArg {
+    On,
+    Off,
+    Auto,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]

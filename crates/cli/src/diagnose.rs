@@ -1,13 +1,15 @@
 //! `patchboard diagnose` and `patchboard synth`.
 
-use crate::args::{DiagnoseArgs, OffsetsArg, PatchArgs, SynthArgs};
+use crate::args::{DiagnoseArgs, DriftArg, OffsetsArg, PatchArgs, SynthArgs};
 use crate::commands::{load_patch, pot_mode};
 use crate::{outdir, Exit};
 use anyhow::Context;
 use indicatif::{ProgressBar, ProgressStyle};
 use patchboard_diagnose::fit::{mean, Context as FitContext};
 use patchboard_diagnose::model::{Model, ModelOptions};
-use patchboard_diagnose::{charts, report, symptoms, Catalogue, Manifest, Nuisances, Offsets, Options, RecordingSet};
+use patchboard_diagnose::{
+    charts, report, symptoms, Catalogue, Drift, Manifest, Nuisances, Offsets, Options, RecordingSet,
+};
 use patchboard_diagnose::{SynthError, SynthOptions};
 use patchboard_engine::{BuildOptions, Machine};
 use std::collections::BTreeMap;
@@ -82,7 +84,11 @@ pub fn diagnose(a: &DiagnoseArgs) -> anyhow::Result<u8> {
             OffsetsArg::None => Offsets::None,
             OffsetsArg::Auto => Offsets::Auto,
         },
-        drift: a.drift,
+        drift: match a.drift {
+            DriftArg::On => Drift::On,
+            DriftArg::Off => Drift::Off,
+            DriftArg::Auto => Drift::Auto,
+        },
     };
     let opts = Options {
         catalogue,

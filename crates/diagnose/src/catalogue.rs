@@ -47,9 +47,29 @@ pub struct Hypothesis {
     pub physics: String,
     pub effect: Effect,
     pub params: Vec<Param>,
+    /// What the information criterion charges for having picked it among many alike: 2·ln of
+    /// the number of alternatives (the extended BIC of Chen & Chen, 2008). 0 for the
+    /// catalogue's and the built-in hypotheses, each a considered idea; a pot freed is one of
+    /// P dials, a group of k one of C(P, k), and the search through them would otherwise find a
+    /// group that fits the noise.
+    pub prior: f64,
+}
+
+/// 2·ln C(n, k): the extended BIC's charge for a choice of k among n.
+pub fn choice_prior(n: usize, k: usize) -> f64 {
+    if k > n {
+        return 0.0;
+    }
+    2.0 * (0..k).map(|i| ((n - i) as f64 / (i + 1) as f64).ln()).sum::<f64>()
 }
 
 impl Hypothesis {
+    /// The same hypothesis, charged for being one of the groups of its size among `n` pots.
+    pub fn among(mut self, n: usize) -> Hypothesis {
+        self.prior = choice_prior(n, self.params.len());
+        self
+    }
+
     /// Whether it acts on the recording rather than on the patch (no simulation needed).
     pub fn is_measurement(&self) -> bool {
         matches!(self.effect, Effect::Lag(_))
@@ -63,6 +83,7 @@ impl Hypothesis {
             physics: "the recording equipment smooths and delays everything it records".into(),
             effect: Effect::Lag(None),
             params: vec![lag_param()],
+            prior: 0.0,
         }
     }
 
@@ -74,6 +95,7 @@ impl Hypothesis {
             physics: format!("the `{channel}` transducer or its amplifier is slower than the others"),
             effect: Effect::Lag(Some(channel.to_string())),
             params: vec![lag_param()],
+            prior: 0.0,
         }
     }
 
@@ -103,6 +125,7 @@ impl Hypothesis {
             physics,
             effect: Effect::Pots(ids.iter().map(|s| s.to_string()).collect()),
             params: pots.iter().map(|(id, s)| pot_param(id, *s)).collect(),
+            prior: 0.0,
         }
     }
 }
@@ -191,7 +214,7 @@ fn read_hypothesis(path: &Path) -> Result<Hypothesis, Diagnostics> {
     if physics.trim().is_empty() {
         diags.push(
             Diagnostic::new(m.location_of("mod"), "a hypothesis needs `physics:`, one sentence on what it stands for")
-                .help("e.g. `physics: \"oil leaking past the piston bleeds the load pressure\"`"),
+                .help("e.g. `physics: \"the bearing wears, so the shaft turns against a larger torque\"`"),
         );
     }
     let id = path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
@@ -201,5 +224,6 @@ fn read_hypothesis(path: &Path) -> Result<Hypothesis, Diagnostics> {
         physics,
         effect: Effect::Mod(Arc::new(m)),
         params,
+        prior: 0.0,
     })
 }

@@ -175,6 +175,33 @@ pub fn scan_only(model: &Model, ctx: Context, also: Option<&[f64]>) -> Result<Fi
     finish(model, ctx, &problem.values(&u), None)
 }
 
+/// The Gauss–Newton point from the neutral values, physical units: each parameter stepped once
+/// (1 % of its range, inwards), the linearised misfit minimised, clamped to the box. It finds
+/// a small effect that falls between the scan's grid points, for one simulation a parameter.
+/// `r0` is the residual at the neutral values (the patch as it is). `None` when a step fails
+/// or the linear problem is singular.
+pub fn linear_point(model: &Model, ctx: Context, r0: &DVector<f64>) -> Option<Vec<f64>> {
+    let params = model.params();
+    let neutral = model.neutral();
+    let mut cols = Vec::with_capacity(params.len());
+    for (j, (_, p)) in params.iter().enumerate() {
+        let span = p.hi - p.lo;
+        let d = if p.neutral + 0.01 * span <= p.hi { 0.01 * span } else { -0.01 * span };
+        let mut v = neutral.clone();
+        v[j] += d;
+        let r1 = DVector::from_vec(ctx.residuals(&model.simulate(ctx.runs, &v).ok()?).flat());
+        if r1.len() != r0.len() || d == 0.0 {
+            return None;
+        }
+        cols.push((r1 - r0) / d);
+    }
+    let j = DMatrix::from_columns(&cols);
+    let step = (j.transpose() * &j).lu().solve(&(-(j.transpose() * r0)))?;
+    step.iter().all(|s| s.is_finite()).then(|| {
+        params.iter().zip(&neutral).zip(step.iter()).map(|(((_, p), n), s)| (n + s).clamp(p.lo, p.hi)).collect()
+    })
+}
+
 fn ids(model: &Model) -> Vec<String> {
     model.hypotheses.iter().map(|h| h.id.clone()).collect()
 }
@@ -219,7 +246,7 @@ pub fn finish(model: &Model, ctx: Context, values: &[f64], jac: Option<DMatrix<f
     let n = res.n();
     let sse = res.sse();
     let k = values.len() + res.k;
-    let bic = n as f64 * (sse / n.max(1) as f64).max(1e-300).ln() + k as f64 * (n.max(1) as f64).ln();
+    let bic = n as f64 * (sse / n.max(1) as f64).max(1e-300).ln() + k as f64 * (n.max(1) as f64).ln() + model.prior();
     let rho = res.autocorrelation().max(0.0);
     let inflate = ((1.0 + rho) / (1.0 - rho)).sqrt();
     let intervals = match &jac {

@@ -39,7 +39,7 @@ pub mod synth;
 
 pub use catalogue::{Catalogue, Hypothesis};
 pub use manifest::{Manifest, RunValue};
-pub use nuisance::{Nuisances, Offsets};
+pub use nuisance::{Drift, Nuisances, Offsets};
 pub use recordings::RecordingSet;
 pub use select::{diagnose, Diagnosis, Options, Verdict};
 pub use synth::{synth, SynthError, SynthOptions};

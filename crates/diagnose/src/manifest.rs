@@ -3,18 +3,18 @@
 //! `duration` per run and the pens to record, tells `synth` what to make.
 //!
 //! ```yaml
-//! patch: ../../patches/fig4-baseline.yaml   # optional: the default --patch, relative to this file
-//! units: {theta: deg, p_l: psi}             # optional: checked against the pens
+//! patch: ../patch.yaml                      # optional: the default --patch, relative to this file
+//! units: {x: m, v: m/s}                     # optional: checked against the pens
 //! runs:
-//!   - name: step35_v100
-//!     file: step35_v100.csv
+//!   - name: step_a
+//!     file: step_a.csv
 //!     inputs:                                # any run input of the patch, as --set takes it
-//!       speed_ratio: 1.0
-//!       theta0: {steps: [[0.5, 35.0]]}
-//!   - name: helm_a
-//!     file: helm_a.csv
+//!       gain: 1.0
+//!       force: {steps: [[0.5, 35.0]]}
+//!   - name: recorded
+//!     file: recorded.csv
 //!     inputs:
-//!       theta0: {column: theta0}             # the order as recorded: a column of the CSV
+//!       force: {column: force}               # the command as recorded: a column of the CSV
 //! ```
 //!
 //! Every mistake is a located diagnostic, and all of them come back at once.

@@ -120,6 +120,11 @@ impl Model {
         &self.machine
     }
 
+    /// What the information criterion charges for the choice of these hypotheses.
+    pub fn prior(&self) -> f64 {
+        self.hypotheses.iter().map(|h| h.prior).sum()
+    }
+
     /// The pots whose coefficients the hypotheses move at `values`: (id, at neutral, at
     /// `values`) — what a mod that changes physics does to the dials.
     pub fn pots_moved(&self, values: &[f64]) -> Result<Vec<(String, f64, f64)>, SimError> {

@@ -5,8 +5,11 @@
 //! nuisances are solved in closed form at every evaluation, and counted as parameters:
 //! - an offset per channel shared by every run (`common`: a mis-zeroed sensor), or one per run
 //!   and channel (`per-run`: transducers re-zeroed between runs), or none;
-//! - optionally a linear drift per run and channel, about the run's mean time (so that it is
-//!   orthogonal to the offsets and both are solved at once).
+//! - a linear drift per run and channel, about the run's mean time (so that it is orthogonal
+//!   to the offsets and both are solved at once): on, off, or whichever the best explanation
+//!   supports by BIC (`auto`: a drifting channel left unmodelled is soaked up by whatever
+//!   effect can bend towards it; drift allowed where there is none costs a parameter per run
+//!   and channel, which BIC refuses).
 
 use crate::model::Prediction;
 use crate::recordings::Measured;
@@ -49,11 +52,56 @@ impl Offsets {
     }
 }
 
+/// Whether the recordings may drift.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Drift {
+    Off,
+    On,
+    /// On the channels where the best explanation found leaves a trend that pays for its
+    /// parameters by BIC, off elsewhere.
+    #[default]
+    Auto,
+    /// On these channels only: bit i for the i-th pen of the scales, in their order (what
+    /// `Auto` resolves to; pens past the 128th never drift).
+    Channels(u128),
+}
+
+impl Drift {
+    pub fn as_str(&self) -> &'static str {
+        match self {
+            Drift::Off => "off",
+            Drift::On => "on",
+            Drift::Auto => "auto",
+            Drift::Channels(_) => "where it pays",
+        }
+    }
+
+    fn on(&self, channel: usize) -> bool {
+        match self {
+            Drift::On => true,
+            Drift::Channels(m) => channel < 128 && m >> channel & 1 == 1,
+            Drift::Off | Drift::Auto => false,
+        }
+    }
+}
+
 /// The nuisances a diagnosis allows.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub struct Nuisances {
     pub offsets: Offsets,
-    pub drift: bool,
+    pub drift: Drift,
+}
+
+impl Nuisances {
+    /// In words, for a report: "per-run offsets, with a drift".
+    pub fn describe(&self) -> String {
+        let drift = match self.drift {
+            Drift::On => ", with a drift per run and channel",
+            Drift::Off => "",
+            Drift::Auto | Drift::Channels(_) => ", a drift per run on the channels where it pays",
+        };
+        format!("{}{drift}", self.offsets.as_str())
+    }
 }
 
 /// The nuisances found, physical units: offsets (recorded − simulated) and drifts (per s).
@@ -163,8 +211,12 @@ pub fn residuals(runs: &[Measured], pred: &[Prediction], scales: &Scales, nuis: 
             }
         }
     }
-    if nuis.drift {
+    // `Auto` is resolved before residuals are taken; without a drift is the plainer reading.
+    if nuis.drift != Drift::Off {
         for (_, c, e, t) in &mut parts {
+            if !nuis.drift.on(scales.keys().position(|k| k == c).unwrap_or(usize::MAX)) {
+                continue;
+            }
             let tm = t.iter().sum::<f64>() / t.len().max(1) as f64;
             let (num, den) =
                 t.iter().zip(e.iter()).fold((0.0, 0.0), |(a, b), (t, e)| (a + (t - tm) * e, b + (t - tm).powi(2)));
@@ -176,6 +228,45 @@ pub fn residuals(runs: &[Measured], pred: &[Prediction], scales: &Scales, nuis: 
         }
     }
     Residuals { parts: parts.into_iter().map(|(i, c, e, _)| (i, c, e)).collect(), found, k }
+}
+
+/// The channels on which a drift per run pays for its parameters by BIC, given residuals
+/// solved without one (`Drift::Channels`; `Off` when none does): each channel's trend per run
+/// is fitted to what is left, and the channels are taken in order of what their trends explain
+/// while each lowers the information criterion.
+pub fn drift_screen(runs: &[Measured], res: &Residuals, scales: &Scales) -> Drift {
+    let n = res.n().max(1) as f64;
+    let mut gains: BTreeMap<&str, (f64, usize)> = BTreeMap::new();
+    for (i, c, e) in &res.parts {
+        let t = &runs[*i].t;
+        let tm = t.iter().sum::<f64>() / t.len().max(1) as f64;
+        let (num, den) =
+            t.iter().zip(e.iter()).fold((0.0, 0.0), |(a, b), (t, e)| (a + (t - tm) * e, b + (t - tm).powi(2)));
+        let g = gains.entry(c.as_str()).or_default();
+        g.0 += if den > 0.0 { num * num / den } else { 0.0 };
+        g.1 += 1;
+    }
+    let mut order: Vec<(&str, (f64, usize))> = gains.into_iter().collect();
+    order.sort_by(|a, b| b.1 .0.total_cmp(&a.1 .0));
+    let mut sse = res.sse();
+    let mut mask = 0u128;
+    for (c, (gain, k)) in order {
+        let Some(bit) = scales.keys().position(|s| s == c).filter(|&b| b < 128) else { continue };
+        if sse <= 0.0 || gain >= sse {
+            break;
+        }
+        let delta = n * ((sse - gain) / sse).ln() + k as f64 * n.ln();
+        if delta >= 0.0 {
+            break;
+        }
+        sse -= gain;
+        mask |= 1 << bit;
+    }
+    if mask == 0 {
+        Drift::Off
+    } else {
+        Drift::Channels(mask)
+    }
 }
 
 /// The noise of each channel (full scales), from its second differences: the signals are

@@ -292,7 +292,10 @@ fn read_csv(path: &Path, commands: &[&str]) -> Result<Columns, Diagnostics> {
     let err = |line: usize, m: String| Diagnostics::from(Diagnostic::new(at(line), m));
     let first = text.lines().next().unwrap_or("");
     if first.trim().is_empty() {
-        return Err(err(1, "the recording is empty: its first line must name the columns, e.g. `t,theta`".into()));
+        return Err(err(
+            1,
+            "the recording is empty: its first line must name the columns: `t` and the pen ids, e.g. `t,x,v`".into(),
+        ));
     }
     for (sep, name) in [(';', "semicolons"), ('\t', "tabs")] {
         if !first.contains(',') && first.contains(sep) {

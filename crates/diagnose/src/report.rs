@@ -86,12 +86,25 @@ pub fn finding_text(f: &Finding, patch: &Patch) -> String {
     }
     let params: Vec<String> = f
         .params()
-        .map(|(p, v, (lo, hi))| format!("{} = {} {} (95 %: {} … {})", p.symbol, sig(v), p.unit, sig(lo), sig(hi)))
+        .map(|(p, v, (lo, hi))| {
+            // A factor's unit is "1": not written.
+            let unit = if p.unit.is_empty() || p.unit == "1" { String::new() } else { format!(" {}", p.unit) };
+            format!("{} = {}{unit} (95 %: {} … {})", p.symbol, sig(v), sig(lo), sig(hi))
+        })
         .collect();
     let mut s = format!("{} — {}: {}", h.id, h.physics, params.join(", "));
     if !f.pots.is_empty() {
         let moved: Vec<String> = f.pots.iter().map(|(id, a, b)| format!("{id} {} → {}", sig(*a), sig(*b))).collect();
         let _ = write!(s, " (on the dials: {})", moved.join(", "));
+        if !f.same_dials.is_empty() {
+            let dials: Vec<&str> = f.pots.iter().map(|(id, _, _)| id.as_str()).collect();
+            let _ = write!(
+                s,
+                "; on the machine that is the change {} alone would make ({} fits as well), so the recordings cannot tell it from a dial set wrong: the physics is a reason for the dial's error",
+                if dials.len() == 1 { format!("resetting {}", dials[0]) } else { format!("resetting {}", dials.join(", ")) },
+                f.same_dials.join(", ")
+            );
+        }
     }
     s
 }
@@ -100,7 +113,9 @@ pub fn finding_text(f: &Finding, patch: &Patch) -> String {
 pub fn verdict_text(d: &Diagnosis, patch: &Patch) -> String {
     let mut s = match d.verdict {
         Verdict::Consistent => format!(
-            "Consistent: no effect of the catalogue matters (none improves BIC by 10 or more and buys a quarter of the noise in held-out error); the patch explains the recordings to {} of full scale, at the noise of about {}.",
+            "Consistent: no effect of the catalogue matters (none improves BIC by {} or more and buys {} σ of the noise in held-out error); the patch explains the recordings to {} of full scale, at the noise of about {}.",
+            d.threshold,
+            d.minor_share,
             pct(mean(&d.baseline.nrmse)),
             pct(mean(&d.noise))
         ),
@@ -120,7 +135,8 @@ pub fn verdict_text(d: &Diagnosis, patch: &Patch) -> String {
         let m: Vec<String> = d.minor.iter().map(|f| finding_text(f, patch)).collect();
         let _ = write!(
             s,
-            " Minor (a small recalibration, under a quarter of the noise in held-out error): {}.",
+            " Minor (a small recalibration, buying under {} σ of the noise in held-out error): {}.",
+            d.minor_share,
             m.join("; ")
         );
     }
@@ -162,6 +178,7 @@ fn finding_json(f: &Finding) -> Value {
         "share_sigma": f.share, "holdout_nrmse": f.holdout,
         "pots": f.pots.iter().map(|(id, a, b)| json!({"pot": id, "set": a, "fitted": b})).collect::<Vec<_>>(),
         "alike": f.alike,
+        "same_dials": f.same_dials,
     })
 }
 
@@ -206,9 +223,10 @@ pub fn json(d: &Diagnosis, symptoms: &[ChannelSymptoms], sentences: &[String], p
         "pot_screen": screen,
         "baseline": {"nrmse": d.baseline.nrmse, "holdout_nrmse": d.baseline_holdout, "bic": d.baseline.bic},
         "extended": {"nrmse": d.extended.nrmse, "holdout_nrmse": d.extended_holdout, "bic": d.extended.bic},
-        "nuisances": {"offsets": d.nuisances.offsets.as_str(), "drift": d.nuisances.drift,
+        "nuisances": {"offsets": d.nuisances.offsets.as_str(), "drift": d.nuisances.drift.as_str(),
                       "offsets_found": d.extended.found.offsets, "drifts_found": d.extended.found.drifts},
         "gain": d.gain,
+        "criteria": {"bic_threshold": d.threshold, "minor_share_sigma": d.minor_share},
         "noise": d.noise,
         "simulations": d.simulations,
         "costs": d.costs.iter().map(|(stage, sims)| json!({"stage": stage, "simulations_so_far": sims})).collect::<Vec<_>>(),
@@ -222,12 +240,11 @@ pub fn markdown(d: &Diagnosis, set: &RecordingSet, sentences: &[String], patch: 
     let mut s = format!("# Diagnosis of `{}`\n\n", set.dir.display());
     let _ = writeln!(
         s,
-        "{} runs; channels {}; patch `{}`. Offsets allowed: {}{}.\n",
+        "{} runs; channels {}; patch `{}`. Offsets allowed: {}.\n",
         set.runs.len(),
         set.channels().join(", "),
         patch.title.as_deref().unwrap_or(&patch.name),
-        d.nuisances.offsets.as_str(),
-        if d.nuisances.drift { ", with a drift per run and channel" } else { "" }
+        d.nuisances.describe()
     );
     s.push_str("## What was found\n\n");
     s.push_str(&verdict_text(d, patch));

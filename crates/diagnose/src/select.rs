@@ -4,9 +4,9 @@
 
 use crate::catalogue::{Catalogue, Effect, Hypothesis, Param};
 use crate::experiment::Experiment;
-use crate::fit::{Context, Fit};
+use crate::fit::{fit, Context, Fit};
 use crate::model::{Model, ModelOptions, SimError};
-use crate::nuisance::{noise_level, Nuisances, Offsets, Scales};
+use crate::nuisance::{drift_screen, noise_level, Drift, Nuisances, Offsets, Scales};
 use crate::recordings::RecordingSet;
 use crate::screen::Screen;
 use crate::stages::{Explanation, Work};
@@ -36,9 +36,12 @@ pub struct Options<'a> {
 impl Options<'_> {
     pub const THRESHOLD: f64 = 10.0;
     pub const AMBIGUITY: f64 = 6.0;
-    /// Chosen by measurement (docs/diagnosis.md): spurious effects in the rig-like sets buy
-    /// under 0.15 σ of held-out error, real ones 0.4 σ and more.
-    pub const MINOR: f64 = 0.1;
+    /// Chosen by measurement (docs/diagnosis.md): on 43 rig-like sets and the tests' sets, the
+    /// smallest physical effects hidden (a leak of 0.008 in³/s/psi under 1 % noise, a rate
+    /// damping of 5,000) bought 0.23–0.59 σ of held-out error, and transducer lags of 20–40 ms
+    /// 0.19–0.24 σ; with nothing hidden no effect was found at all. An effect below 0.15 σ
+    /// lowers the held-out RMS by about 1 %: a recalibration, not a cause.
+    pub const MINOR: f64 = 0.15;
 }
 
 #[derive(Debug, Clone, PartialEq, Eq, Copy)]
@@ -84,6 +87,9 @@ pub struct Finding {
     pub pots: Vec<(String, f64, f64)>,
     /// For each dial it frees, the pots that act on these recordings alike (the screen's).
     pub alike: BTreeMap<String, Vec<(String, f64)>>,
+    /// Hypotheses that fit as well by moving exactly the same dials (the pots freed that this
+    /// effect scales): the same change on the machine, so no ambiguity to resolve.
+    pub same_dials: Vec<String>,
 }
 
 impl Finding {
@@ -123,6 +129,12 @@ pub struct Diagnosis {
     pub extended_hypotheses: Vec<Arc<Hypothesis>>,
     /// Hypotheses or combinations left out, and why (the patch refused their values).
     pub skipped: Vec<String>,
+    /// The criteria it was held to: the BIC an effect must gain, and the share of the noise
+    /// (held-out) below which an effect is minor.
+    pub threshold: f64,
+    pub minor_share: f64,
+    /// The pots of the patch as it is (the dials on the machine, not those a hypothesis adds).
+    pub dials: Vec<String>,
 }
 
 impl Diagnosis {
@@ -131,11 +143,16 @@ impl Diagnosis {
         self.causes.iter().chain(&self.minor)
     }
 
-    /// The dials worth reading on the machine: those the effects free or move, those of the
+    /// The dials worth reading on the machine: those the effects free or move (of the patch as
+    /// it is, not the pots a hypothesis adds), those of the
     /// explanations that fit as well, and the pots that act alike with any of them on these
     /// recordings (the screen's); in that order, each once.
     pub fn suspect_pots(&self) -> Vec<String> {
-        let mut named: Vec<&str> = self.effects().flat_map(|f| f.pots.iter().map(|(id, _, _)| id.as_str())).collect();
+        let mut named: Vec<&str> = self
+            .effects()
+            .flat_map(|f| f.pots.iter().map(|(id, _, _)| id.as_str()))
+            .filter(|id| self.dials.iter().any(|d| d == id))
+            .collect();
         for id in &self.ambiguous_with {
             if let Some(r) = self.ranking.iter().find(|r| r.hypothesis.id == *id) {
                 if let Effect::Pots(ids) = &r.hypothesis.effect {
@@ -162,10 +179,13 @@ impl Diagnosis {
 
 /// The whole diagnosis of a recording set against a patch.
 ///
-/// With `auto` offsets the explanation is first found allowing offsets per run (transducers
-/// re-zeroed between runs, the safer reading), then refitted with offsets common to the runs;
-/// when that scores better by BIC (the per-run offsets only threw information away), the
-/// ranking is scored again and the explanation grown further with common offsets.
+/// The rig's nuisances left to the diagnosis (`auto` offsets or drift) are resolved by BIC:
+/// the explanation is first found allowing offsets per run (transducers re-zeroed between
+/// runs, the safer reading) and no drift, then refitted under each other reading (offsets
+/// common to the runs, a drift per run on the channels whose residuals trend enough to pay
+/// for it); when one scores better (per-run offsets
+/// that only threw information away, or a drift an effect was bending towards), the ranking
+/// is scored again and the explanation grown further under it.
 pub fn diagnose(base: &Patch, set: &RecordingSet, opts: &Options) -> Result<Diagnosis, SimError> {
     let mopts = ModelOptions { pots: opts.pots, ..ModelOptions::default() };
     let base_model = Model::new(base, &[], &mopts)?;
@@ -183,26 +203,73 @@ pub fn diagnose(base: &Patch, set: &RecordingSet, opts: &Options) -> Result<Diag
         done: AtomicUsize::new(0),
         skipped: Default::default(),
     };
-    let auto = opts.nuisances.offsets == Offsets::Auto;
-    let first = if auto { Offsets::PerRun } else { opts.nuisances.offsets };
-    let ctx = Context { runs: &set.runs, scales: &scales, nuis: Nuisances { offsets: first, ..opts.nuisances } };
+    // The rig's nuisances: when left to the diagnosis (auto), the explanation is found with
+    // per-run offsets and no drift; the channels on which it leaves a trend worth its
+    // parameters are found from its residuals; it is refitted under each other reading, and
+    // the best by BIC kept. If that is another, the ranking is scored again under it and the
+    // explanation grown from the better of what was refitted and the new ranking's best.
+    let given = opts.nuisances;
+    let offsets = match given.offsets {
+        Offsets::Auto => vec![Offsets::PerRun, Offsets::Common],
+        o => vec![o],
+    };
+    let plain = if given.drift == Drift::Auto { Drift::Off } else { given.drift };
+    let ctx = Context { runs: &set.runs, scales: &scales, nuis: Nuisances { offsets: offsets[0], drift: plain } };
     let e = w.explore(ctx)?;
     let x = w.first(&e);
     let x = w.grow(ctx, &e.ranked, x)?;
     w.cost("effects added jointly");
-    if !auto {
-        return w.conclude(ctx, e, x).map(|(d, _)| d);
+    // The drifting channels are screened at the explanation and at the patch as it is: an
+    // effect that bent towards a drift hides it from the first screen.
+    let mut drifts = vec![plain];
+    if given.drift == Drift::Auto {
+        let model = if x.chosen.is_empty() { None } else { Some(w.model_of(&x.chosen)?) };
+        let at_x = model.as_ref().unwrap_or(&w.base_model).simulate(&set.runs, &x.fit.values)?;
+        let at_base = w.base_model.simulate(&set.runs, &[])?;
+        for pred in [at_x, at_base] {
+            let d = drift_screen(&set.runs, &ctx.residuals(&pred), &scales);
+            if !drifts.contains(&d) {
+                drifts.push(d);
+            }
+        }
     }
-    let common = Context { nuis: Nuisances { offsets: Offsets::Common, ..ctx.nuis }, ..ctx };
-    let again = Explanation { chosen: x.chosen.clone(), fit: x.fit.clone(), model: None };
-    let xc = w.refit(common, again)?;
-    w.cost("refitted with common offsets");
-    if xc.fit.bic >= x.fit.bic {
-        return w.conclude(ctx, e, x).map(|(d, _)| d);
+    let readings: Vec<Nuisances> =
+        offsets.iter().flat_map(|&o| drifts.iter().map(move |&d| Nuisances { offsets: o, drift: d })).collect();
+    let mut best: Option<(Context, Explanation)> = None;
+    for nuis in &readings[1..] {
+        let other = Context { nuis: *nuis, ..ctx };
+        let again = Explanation { chosen: x.chosen.clone(), fit: x.fit.clone(), model: None };
+        // Under another reading the effects found may be what soaked up a nuisance: the
+        // patch as it is competes too.
+        let bare = Explanation { chosen: Vec::new(), fit: fit(&w.base_model, other, None, 0)?, model: None };
+        for xo in [w.refit(other, again)?, bare] {
+            if xo.fit.bic < best.as_ref().map_or(x.fit.bic, |(_, b)| b.fit.bic) {
+                best = Some((other, xo));
+            }
+        }
     }
-    let e = w.rescore(common, e)?;
-    let xc = if xc.chosen.is_empty() { w.first(&e) } else { xc };
-    let xc = w.grow(common, &e.ranked, xc)?;
-    w.cost("effects added jointly with common offsets");
-    w.conclude(common, e, xc).map(|(d, _)| d)
+    if readings.len() > 1 {
+        w.cost("refitted under the other readings of the rig");
+    }
+    let Some((other, xo)) = best else {
+        return w.conclude(ctx, e, x).map(|(d, _)| d);
+    };
+    let e = w.rescore(other, e)?;
+    let fresh = w.first(&e);
+    let same = |a: &Explanation, b: &Explanation| {
+        a.chosen.len() == b.chosen.len() && a.chosen.iter().zip(&b.chosen).all(|(p, q)| p.id == q.id)
+    };
+    let xo = if xo.chosen.is_empty() || same(&xo, &fresh) {
+        w.grow(other, &e.ranked, fresh)?
+    } else {
+        let a = w.grow(other, &e.ranked, xo)?;
+        let b = w.grow(other, &e.ranked, fresh)?;
+        if b.fit.bic < a.fit.bic {
+            b
+        } else {
+            a
+        }
+    };
+    w.cost("effects added jointly under that reading");
+    w.conclude(other, e, xo).map(|(d, _)| d)
 }

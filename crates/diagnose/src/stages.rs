@@ -3,9 +3,9 @@
 //! pays, each candidate first scored at the present explanation), conclude (each effect's share
 //! of the held-out gain, ambiguity and its experiment, the verdict).
 
-use crate::catalogue::{Effect, Hypothesis};
+use crate::catalogue::{choice_prior, Effect, Hypothesis};
 use crate::experiment::separate;
-use crate::fit::{finish, fit, holdout, holdout_linear, mean, scan_only, Context, Fit};
+use crate::fit::{finish, fit, holdout, holdout_linear, linear_point, mean, scan_only, Context, Fit};
 use crate::model::{Model, ModelOptions, SimError};
 use crate::recordings::RecordingSet;
 use crate::screen::{delta_bic, screen, Screen};
@@ -17,8 +17,14 @@ use std::collections::BTreeMap;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Arc;
 
-/// How many single hypotheses (the best by their scan) are refined by Levenberg–Marquardt.
+/// How many single hypotheses of the catalogue (the best by their scan) are refined by
+/// Levenberg–Marquardt, and how many pots or groups of pots (whose scan already holds the
+/// screen's Gauss–Newton point).
 const REFINED: usize = 5;
+const REFINED_POTS: usize = 3;
+/// How many of the ranking are refitted when it is scored again under other nuisances (the
+/// rest are scored where they were fitted).
+const RESCORED: usize = 3;
 /// How many of the best-scored hypotheses are fitted with the effects already chosen, each
 /// round.
 const GREEDY: usize = 4;
@@ -123,33 +129,49 @@ impl Work<'_> {
         // The pots the screen suspects most, each scanned over its dial with the point where the
         // screen's Gauss–Newton step lands.
         let mut wanted: BTreeMap<String, Vec<f64>> = BTreeMap::new();
+        let dials = self.base_model.machine().pot_settings().len();
         for s in screened.singles.iter().take(self.opts.pots_fitted) {
-            let h = Hypothesis::pot(&s.pot, s.setting);
+            let h = Hypothesis::pot(&s.pot, s.setting).among(dials);
             wanted.insert(h.id.clone(), vec![s.wanted]);
             hypotheses.push(Arc::new(h));
         }
         let this = &*self;
-        let scan_at = |h: &Arc<Hypothesis>| -> Result<Single, SimError> {
-            let m = this.model_of(std::slice::from_ref(h))?;
-            let w: Option<Vec<f64>> =
-                wanted.get(&h.id).map(|w| w.iter().zip(&h.params).map(|(w, p)| w.clamp(p.lo, p.hi)).collect());
-            Ok((Arc::clone(h), scan_only(&m, ctx, w.as_deref())?, m))
-        };
-        let mut scanned: Vec<Result<Single, SimError>> = hypotheses.par_iter().map(scan_at).collect();
-        // Pots mis-set together, when the screen's linear picture holds (the strongest pot's step
-        // buys within 30 % of what it predicts) and each pot of the group adds to what the others
-        // explain; each is tried where the joint step lands.
+        // The screen's linear picture holds when the strongest pot's step buys within 30 % of
+        // what it predicts: then a pot is tried where its step lands, and its dial is not
+        // scanned.
         let linear = screened.singles.first().is_some_and(|s| {
-            let h = Hypothesis::pot(&s.pot, s.setting);
+            let h = Hypothesis::pot(&s.pot, s.setting).among(dials);
             let at = this.model_of(&[Arc::new(h)]).and_then(|m| finish(&m, ctx, &[s.wanted], None));
             at.is_ok_and(|f| ((baseline.sse - f.sse) / s.drop - 1.0).abs() < 0.3)
         });
+        let scan_at = |h: &Arc<Hypothesis>| -> Result<Single, SimError> {
+            let m = this.model_of(std::slice::from_ref(h))?;
+            // Otherwise a pot is scanned and also tried where the screen's step lands; a
+            // modification also where its own linearised step from neutral lands (a small
+            // effect falls between the grid's points).
+            let w: Option<Vec<f64>> = match wanted.get(&h.id) {
+                Some(w) => Some(w.iter().zip(&h.params).map(|(w, p)| w.clamp(p.lo, p.hi)).collect()),
+                None if matches!(h.effect, Effect::Mod(_)) => linear_point(&m, ctx, &baseline.r),
+                None => None,
+            };
+            let f = match &w {
+                Some(w) if linear && matches!(h.effect, Effect::Pots(_)) => finish(&m, ctx, w, None)?,
+                _ => scan_only(&m, ctx, w.as_deref())?,
+            };
+            Ok((Arc::clone(h), f, m))
+        };
+        let mut scanned: Vec<Result<Single, SimError>> = hypotheses.par_iter().map(scan_at).collect();
+        // Pots mis-set together, when the screen's linear picture holds and each pot of the
+        // group adds to what the others explain; each is tried where the joint step lands.
         if linear {
             let mut groups = Vec::new();
             for (k, candidates) in [(2, &screened.pairs), (3, &screened.triples)] {
                 for g in candidates {
-                    if delta_bic(&baseline, g.drop, k) < delta_bic(&baseline, g.fewer, k - 1) - self.opts.threshold {
-                        let h = g.hypothesis();
+                    let (prior, fewer) = (choice_prior(dials, k), choice_prior(dials, k - 1));
+                    if delta_bic(&baseline, g.drop, k) + prior
+                        < delta_bic(&baseline, g.fewer, k - 1) + fewer - self.opts.threshold
+                    {
+                        let h = g.hypothesis().among(dials);
                         wanted.insert(h.id.clone(), g.wanted.clone());
                         groups.push(Arc::new(h));
                     }
@@ -169,13 +191,25 @@ impl Work<'_> {
         self.cost("every hypothesis scanned");
         // Only those that could win refined (and measurement hypotheses, whose refinement needs
         // no simulation): a hypothesis that cannot pay needs no interval.
+        // The ranks count within each family (pots, the rest), so that many pot groups that
+        // scan well leave the catalogue's best their refinement.
         let threshold = self.opts.threshold;
         let this = &*self;
+        let mut seen = [0usize; 2];
+        let ranks: Vec<usize> = scanned
+            .iter()
+            .map(|(h, _, _)| {
+                let f = usize::from(matches!(h.effect, Effect::Pots(_)));
+                seen[f] += 1;
+                seen[f] - 1
+            })
+            .collect();
         let singles: Vec<Result<(Ranked, Model), SimError>> = scanned
             .into_par_iter()
-            .enumerate()
-            .map(|(rank, (h, scan, m))| {
-                let promising = rank < REFINED && scan.bic < baseline.bic - threshold;
+            .zip(ranks)
+            .map(|((h, scan, m), rank)| {
+                let most = if matches!(h.effect, Effect::Pots(_)) { REFINED_POTS } else { REFINED };
+                let promising = rank < most && scan.bic < baseline.bic - threshold;
                 let f = if promising || h.is_measurement() { fit(&m, ctx, Some(&scan.values), 4)? } else { scan };
                 this.tick(&format!("fitted {}", h.id));
                 let ho = holdout_linear(&f, &this.channels, ctx);
@@ -223,7 +257,14 @@ impl Work<'_> {
                 })
                 .collect();
             scored.sort_by(|a, b| b.0.total_cmp(&a.0));
+            // Only a candidate its score says could pay (half the threshold: the score is a
+            // linear guess) is fitted; when none could, the explanation is complete.
+            let threshold = self.opts.threshold;
+            scored.retain(|(drop, h, _, _)| delta_bic(&x.fit, *drop, h.params.len()) + h.prior < -threshold / 2.0);
             scored.truncate(GREEDY);
+            if scored.is_empty() {
+                break;
+            }
             let trials: Vec<Result<Single, SimError>> =
                 scored.into_par_iter().map(|(_, h, m, start)| Ok((h, fit(&m, ctx, Some(&start), 4)?, m))).collect();
             self.tick("combinations");
@@ -284,7 +325,8 @@ impl Work<'_> {
                 Effect::Pots(_) if !strong.is_empty() => {
                     let pots: Vec<(&str, f64)> =
                         strong.iter().map(|&a| (h.params[a].input.as_str(), h.params[a].neutral)).collect();
-                    x.chosen[i] = Arc::new(Hypothesis::pots(&pots));
+                    x.chosen[i] =
+                        Arc::new(Hypothesis::pots(&pots).among(self.base_model.machine().pot_settings().len()));
                     let kept: Vec<f64> = strong.iter().map(|&a| start[k + a]).collect();
                     start.splice(k..k + members.len(), kept);
                 }
@@ -292,7 +334,13 @@ impl Work<'_> {
                     x.chosen.remove(i);
                     start.drain(k..k + members.len());
                 }
-                _ => break,
+                _ => {
+                    // The only effect is indistinct from its absence: the patch as it is.
+                    x.chosen.clear();
+                    x.model = None;
+                    x.fit = fit(&self.base_model, ctx, None, 0)?;
+                    break;
+                }
             }
             let m = self.model_of(&x.chosen)?;
             x.fit = fit(&m, ctx, Some(&start), 4)?;
@@ -351,6 +399,7 @@ impl Work<'_> {
                 // The RMS of the held-out error it removes: √(before² − after²), in noise units.
                 share: (before * before - after * after).max(0.0).sqrt() / sigma,
                 holdout: ho.clone(),
+                same_dials: Vec::new(),
             });
             offset += n;
             before = after;
@@ -361,6 +410,33 @@ impl Work<'_> {
         }
         self.tick("held out the extended patch");
         self.cost("held out");
+        // A rival that fits as well but moves the very dials the first effect moves is no rival:
+        // on the machine it is the same change (freeing a pot that a physical effect scales).
+        if let Some(first) = findings.first_mut() {
+            let best =
+                e.ranked.iter().find(|r| r.hypothesis.id == first.hypothesis.id).map_or(f64::INFINITY, |r| r.fit.bic);
+            let mut dials: Vec<&str> = first.pots.iter().map(|(id, _, _)| id.as_str()).collect();
+            dials.sort_unstable();
+            for r in &e.ranked {
+                if x.chosen.iter().any(|c| c.id == r.hypothesis.id) || (r.fit.bic - best).abs() >= self.opts.ambiguity {
+                    continue;
+                }
+                let theirs = match &r.hypothesis.effect {
+                    Effect::Pots(ids) => ids.clone(),
+                    _ => self
+                        .model_of(std::slice::from_ref(&r.hypothesis))
+                        .and_then(|m| m.pots_moved(&r.fit.values))?
+                        .into_iter()
+                        .map(|(id, _, _)| id)
+                        .collect(),
+                };
+                let mut theirs: Vec<&str> = theirs.iter().map(String::as_str).collect();
+                theirs.sort_unstable();
+                if !dials.is_empty() && theirs == dials {
+                    first.same_dials.push(r.hypothesis.id.clone());
+                }
+            }
+        }
         let (causes, minor): (Vec<Finding>, Vec<Finding>) =
             findings.into_iter().partition(|f| f.share >= self.opts.minor);
         let mut ambiguous_with = Vec::new();
@@ -369,7 +445,10 @@ impl Work<'_> {
             let best =
                 e.ranked.iter().find(|r| r.hypothesis.id == first.hypothesis.id).map_or(f64::INFINITY, |r| r.fit.bic);
             for r in &e.ranked {
-                if !x.chosen.iter().any(|c| c.id == r.hypothesis.id) && (r.fit.bic - best).abs() < self.opts.ambiguity {
+                if !x.chosen.iter().any(|c| c.id == r.hypothesis.id)
+                    && !first.same_dials.contains(&r.hypothesis.id)
+                    && (r.fit.bic - best).abs() < self.opts.ambiguity
+                {
                     ambiguous_with.push(r.hypothesis.id.clone());
                 }
             }
@@ -432,6 +511,9 @@ impl Work<'_> {
             costs: self.costs.clone(),
             extended_hypotheses: x.chosen,
             skipped: self.skipped.lock().expect("not poisoned").clone(),
+            threshold: self.opts.threshold,
+            minor_share: self.opts.minor,
+            dials: self.base_model.machine().pot_settings().into_iter().map(|(id, _)| id).collect(),
         };
         Ok((d, model))
     }
@@ -454,10 +536,10 @@ impl Work<'_> {
                     None => this.model_of(std::slice::from_ref(&r.hypothesis))?,
                 };
                 let refined = r.fit.intervals.iter().any(|(lo, _)| lo.is_finite());
-                let f = if (rank < REFINED && refined && r.fit.bic < baseline - threshold)
+                let f = if (rank < RESCORED && refined && r.fit.bic < baseline - threshold)
                     || r.hypothesis.is_measurement()
                 {
-                    fit(&m, ctx, Some(&r.fit.values), 3)?
+                    fit(&m, ctx, Some(&r.fit.values), 2)?
                 } else {
                     finish(&m, ctx, &r.fit.values, None)?
                 };
@@ -468,7 +550,7 @@ impl Work<'_> {
         let mut pairs: Vec<(Ranked, Option<Model>)> = self.keep(pairs);
         pairs.sort_by(|a, b| a.0.fit.bic.total_cmp(&b.0.fit.bic));
         (e.ranked, e.models) = pairs.into_iter().unzip();
-        self.cost("the ranking scored with common offsets");
+        self.cost("the ranking scored again under that reading");
         Ok(e)
     }
 }

@@ -1,7 +1,8 @@
 //! Diagnosing sets of 3, 6 and 12 runs (10 s each, 100 Hz, θ, θ̇, P_L; rate damping hidden,
 //! 1 % noise) with the whole catalogue, against one simulation of the same set: the time and
 //! the count of simulations, so that the cost's growth with the runs shows.
-//! `cargo bench -p patchboard-diagnose --bench diagnose_set`
+//! It lives with the command line, which knows the project's patches; the diagnosis crate knows
+//! no system. `cargo bench -p patchboard --bench diagnose_set`
 
 use patchboard_diagnose::model::{Model, ModelOptions};
 use patchboard_diagnose::{diagnose, synth, Catalogue, Manifest, Nuisances, Options, SynthOptions};
