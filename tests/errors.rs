@@ -79,6 +79,11 @@ fn mod_referencing_missing_components() {
 }
 
 #[test]
+fn sample_periods_the_run_cannot_land_on() {
+    golden("sample_period");
+}
+
+#[test]
 fn every_golden_input_has_its_expected_output() {
     for e in std::fs::read_dir(root().join("tests/data/err")).unwrap() {
         let p = e.unwrap().path();

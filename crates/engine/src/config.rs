@@ -79,7 +79,7 @@ pub enum RunError {
     Config(String),
     #[error("the adaptive step fell below {h:e} s at t = {t:.6} s: the patch is stiff or chatters there")]
     StepTooSmall { t: f64, h: f64 },
-    #[error("the run took more than {steps} steps by t = {t:.6} s: raise --max-steps, or --dt (rk4), or the tolerances (dopri)")]
+    #[error("the run took more than {steps} steps by t = {t:.6} s: raise --dt (rk4) or the tolerances (dopri), or shorten t_end")]
     TooManySteps { t: f64, steps: usize },
 }
 
@@ -105,7 +105,7 @@ impl RunConfig {
         }
         if self.method == Method::Rk4 && self.t_end / self.dt > self.max_steps as f64 {
             return bad(format!(
-                "dt = {} s would take {:.3e} steps over {} s, more than the limit of {} (--max-steps): raise --dt",
+                "dt = {} s would take {:.3e} steps over {} s, more than the limit of {}: raise --dt",
                 self.dt,
                 self.t_end / self.dt,
                 self.t_end,
@@ -119,6 +119,24 @@ impl RunConfig {
         }
         if !(self.rtol > 0.0 && self.atol > 0.0 && self.rtol.is_finite() && self.atol.is_finite()) {
             return bad("the tolerances must be positive".into());
+        }
+        Ok(())
+    }
+
+    /// [`validate`](Self::validate), and what the settings mean for this program: every
+    /// sample-hold instant is a step's end, so a period that gives more instants over the run
+    /// than the step budget is refused before the run, not after millions of steps.
+    pub fn validate_for(&self, program: &crate::Program) -> Result<(), RunError> {
+        self.validate()?;
+        for q in program.sample_periods() {
+            let landings = self.t_end / q;
+            if landings > self.max_steps as f64 {
+                return Err(RunError::Config(format!(
+                    "a sample-hold's period of {q} s lands {landings:.3e} steps over t_end = {} s, more than the \
+                     limit of {} steps: lengthen the `period`, or shorten t_end",
+                    self.t_end, self.max_steps
+                )));
+            }
         }
         Ok(())
     }
