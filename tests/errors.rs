@@ -79,8 +79,64 @@ fn mod_referencing_missing_components() {
 }
 
 #[test]
+fn a_key_given_twice_is_an_error_wherever_it_stands() {
+    golden("duplicate_key");
+}
+#[test]
+fn a_second_yaml_document_is_an_error() {
+    golden("second_document");
+}
+#[test]
+fn a_patch_without_components_is_an_error() {
+    golden("no_components");
+}
+#[test]
+fn nesting_beyond_the_limit_is_located() {
+    golden("deep");
+}
+#[test]
+fn expressions_too_deep_or_too_long_are_located() {
+    golden("expression_limits");
+}
+#[test]
+fn a_pen_listed_twice() {
+    golden("pen_twice");
+}
+#[test]
+fn a_mod_adding_a_pen_the_patch_has() {
+    golden("pen_exists.mod");
+}
+#[test]
+fn ten_bases_deep_is_a_chain() {
+    golden("base_chain");
+}
+#[test]
+fn bases_in_a_circle_name_the_circle() {
+    golden("base_circle");
+}
+#[test]
+fn unreadable_base_and_parameter_files_are_reported_where_named() {
+    golden("base_unreadable");
+}
+#[test]
+fn an_unreadable_mod_is_reported_where_named() {
+    golden("mod_unreadable");
+}
+#[test]
 fn sample_periods_the_run_cannot_land_on() {
     golden("sample_period");
+}
+#[test]
+fn many_errors_are_counted_beyond_fifty() {
+    golden("many_errors");
+}
+#[test]
+fn long_text_is_clipped_in_messages() {
+    golden("long_text");
+}
+#[test]
+fn a_byte_order_mark_is_read_past() {
+    golden("bom");
 }
 
 #[test]

@@ -42,19 +42,50 @@ pub struct Diagnostic {
 }
 
 impl Diagnostic {
+    /// A diagnostic; text quoted in `message` (between backticks) is shortened to
+    /// [`QUOTE_LIMIT`] characters, so that a huge input is never echoed back whole.
     pub fn new(location: Location, message: impl Into<String>) -> Self {
-        Diagnostic { location, component: None, message: message.into(), help: None }
+        Diagnostic { location, component: None, message: clip_quotes(&message.into()), help: None }
     }
 
     pub fn component(mut self, id: impl Into<String>) -> Self {
-        self.component = Some(id.into());
+        self.component = Some(clip(&id.into(), QUOTE_LIMIT));
         self
     }
 
     pub fn help(mut self, help: impl Into<String>) -> Self {
-        self.help = Some(help.into());
+        self.help = Some(clip_quotes(&help.into()));
         self
     }
+}
+
+/// The most characters of an input a message quotes.
+pub const QUOTE_LIMIT: usize = 80;
+/// The most diagnostics printed; the rest are counted.
+pub const PRINT_LIMIT: usize = 50;
+
+/// `text` cut to its first `limit` characters, saying how long it was.
+pub fn clip(text: &str, limit: usize) -> String {
+    let n = text.chars().count();
+    if n <= limit {
+        return text.to_string();
+    }
+    let head: String = text.chars().take(limit).collect();
+    format!("{head}… ({n} characters)")
+}
+
+/// Every backtick-quoted part of `message` clipped to [`QUOTE_LIMIT`] characters, and the
+/// whole to a few lines' worth.
+fn clip_quotes(message: &str) -> String {
+    if message.len() <= QUOTE_LIMIT {
+        return message.to_string();
+    }
+    let out: Vec<String> = message
+        .split('`')
+        .enumerate()
+        .map(|(i, part)| if i % 2 == 1 { clip(part, QUOTE_LIMIT) } else { part.to_string() })
+        .collect();
+    clip(&out.join("`"), 8 * QUOTE_LIMIT)
 }
 
 impl fmt::Display for Diagnostic {
@@ -112,15 +143,19 @@ impl From<Diagnostic> for Diagnostics {
     }
 }
 
+/// The first [`PRINT_LIMIT`] diagnostics, one per paragraph, then how many more there are.
 impl fmt::Display for Diagnostics {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        for (i, d) in self.0.iter().enumerate() {
+        for (i, d) in self.0.iter().take(PRINT_LIMIT).enumerate() {
             if i > 0 {
                 writeln!(f)?;
             }
             write!(f, "{d}")?;
         }
         let n = self.0.len();
+        if n > PRINT_LIMIT {
+            write!(f, "\n… and {} more, not shown: mend these first", n - PRINT_LIMIT)?;
+        }
         write!(f, "\n{n} error{}", if n == 1 { "" } else { "s" })
     }
 }
@@ -163,5 +198,19 @@ mod tests {
         assert_eq!(closest("int52", known), Some("int25"));
         assert_eq!(closest("int26", known), Some("int25"));
         assert_eq!(closest("theta", known), None);
+    }
+
+    #[test]
+    fn long_quotes_are_clipped_and_long_lists_counted() {
+        let at = Location::file_start(Path::new("p.yaml"));
+        let long = "x".repeat(100_000);
+        let d = Diagnostic::new(at.clone(), format!("unknown key `{long}` in a patch")).help(format!("not `{long}`"));
+        assert!(d.message.len() < 200 && d.message.contains("(100000 characters)"), "{}", d.message);
+        assert!(d.message.ends_with("` in a patch"), "{}", d.message);
+        assert!(d.help.as_ref().is_some_and(|h| h.len() < 200));
+        let all = Diagnostics((0..1000).map(|i| Diagnostic::new(at.clone(), format!("error {i}"))).collect());
+        let text = all.to_string();
+        assert_eq!(text.matches("error: p.yaml").count(), PRINT_LIMIT);
+        assert!(text.contains("… and 950 more") && text.ends_with("1000 errors"), "{text}");
     }
 }

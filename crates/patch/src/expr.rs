@@ -91,10 +91,25 @@ impl fmt::Display for EvalError {
     }
 }
 
+/// The longest expression read, in characters: Table II's longest is under 60.
+pub const MAX_LENGTH: usize = 2_000;
+/// The deepest nesting of parentheses, calls, signs and powers. The parser and the evaluation
+/// recurse once per level, so a limit keeps a hostile expression off the end of the stack.
+pub const MAX_DEPTH: usize = 64;
+
 impl Expr {
     pub fn parse(text: &str) -> Result<Expr, SyntaxError> {
         let chars: Vec<char> = text.chars().collect();
-        let mut p = ExprParser { chars: &chars, pos: 0 };
+        if chars.len() > MAX_LENGTH {
+            return Err(SyntaxError {
+                offset: MAX_LENGTH,
+                message: format!(
+                    "the expression is {} characters long, more than the {MAX_LENGTH} an expression may have",
+                    chars.len()
+                ),
+            });
+        }
+        let mut p = ExprParser { chars: &chars, pos: 0, depth: 0 };
         let e = p.sum()?;
         p.skip_ws();
         if p.pos < chars.len() {
@@ -172,11 +187,26 @@ impl Expr {
 struct ExprParser<'a> {
     chars: &'a [char],
     pos: usize,
+    /// How many parentheses, calls, signs and powers the parser is inside.
+    depth: usize,
 }
 
 impl ExprParser<'_> {
     fn error(&self, message: String) -> SyntaxError {
         SyntaxError { offset: self.pos, message }
+    }
+
+    /// Parses one nested part with `f`, refusing nesting beyond [`MAX_DEPTH`].
+    fn nested(&mut self, f: impl FnOnce(&mut Self) -> Result<Expr, SyntaxError>) -> Result<Expr, SyntaxError> {
+        if self.depth >= MAX_DEPTH {
+            return Err(self.error(format!(
+                "the expression nests more than {MAX_DEPTH} levels deep (parentheses, calls, signs, powers)"
+            )));
+        }
+        self.depth += 1;
+        let e = f(self);
+        self.depth -= 1;
+        e
     }
 
     fn skip_ws(&mut self) {
@@ -212,14 +242,14 @@ impl ExprParser<'_> {
 
     fn unary(&mut self) -> Result<Expr, SyntaxError> {
         match self.peek() {
-            Some('-') => {
-                self.pos += 1;
-                Ok(Expr::Neg(Box::new(self.unary()?)))
-            }
-            Some('+') => {
-                self.pos += 1;
-                self.unary()
-            }
+            Some('-') => self.nested(|p| {
+                p.pos += 1;
+                Ok(Expr::Neg(Box::new(p.unary()?)))
+            }),
+            Some('+') => self.nested(|p| {
+                p.pos += 1;
+                p.unary()
+            }),
             _ => self.power(),
         }
     }
@@ -227,8 +257,10 @@ impl ExprParser<'_> {
     fn power(&mut self) -> Result<Expr, SyntaxError> {
         let base = self.primary()?;
         if self.peek() == Some('^') {
-            self.pos += 1;
-            let exp = self.unary()?;
+            let exp = self.nested(|p| {
+                p.pos += 1;
+                p.unary()
+            })?;
             return Ok(Expr::Binary(Op::Pow, Box::new(base), Box::new(exp)));
         }
         Ok(base)
@@ -237,15 +269,15 @@ impl ExprParser<'_> {
     fn primary(&mut self) -> Result<Expr, SyntaxError> {
         match self.peek() {
             None => Err(self.error("the expression ends where a value was expected".into())),
-            Some('(') => {
-                self.pos += 1;
-                let e = self.sum()?;
-                if self.peek() != Some(')') {
-                    return Err(self.error("missing `)`".into()));
+            Some('(') => self.nested(|p| {
+                p.pos += 1;
+                let e = p.sum()?;
+                if p.peek() != Some(')') {
+                    return Err(p.error("missing `)`".into()));
                 }
-                self.pos += 1;
+                p.pos += 1;
                 Ok(e)
-            }
+            }),
             Some(c) if c.is_ascii_digit() || c == '.' => self.number(),
             Some(c) if c.is_alphabetic() || c == '_' => self.name_or_call(),
             Some(c) => Err(self.error(format!("unexpected `{c}` where a value was expected"))),
@@ -292,10 +324,10 @@ impl ExprParser<'_> {
             return Err(self.error(format!("unknown function `{name}` (known: {})", known.join(", "))));
         };
         self.pos += 1;
-        let mut args = vec![self.sum()?];
+        let mut args = vec![self.nested(Self::sum)?];
         while self.peek() == Some(',') {
             self.pos += 1;
-            args.push(self.sum()?);
+            args.push(self.nested(Self::sum)?);
         }
         if self.peek() != Some(')') {
             return Err(self.error(format!("missing `)` after the arguments of `{name}`")));
@@ -351,5 +383,23 @@ mod tests {
         assert_eq!(e.eval(&|_| Some(1.0)), Ok(1.0));
         assert_eq!(e.eval(&|n| (n == "K1").then_some(1.0)), Err(EvalError::Unknown("K99".into())));
         assert_eq!(Expr::parse("1/0").unwrap().eval(&|_| None), Err(EvalError::NotFinite));
+    }
+
+    #[test]
+    fn deep_or_long_expressions_are_refused_not_overflowed() {
+        let nested = |n: usize| format!("{}1{}", "(".repeat(n), ")".repeat(n));
+        assert_eq!(eval(&nested(MAX_DEPTH - 1)), 1.0);
+        for text in [nested(500), "-".repeat(1_000) + "1", vec!["2"; 500].join("^"), "sqrt(".repeat(300) + "1"] {
+            let e = Expr::parse(&text).unwrap_err();
+            assert!(e.message.contains("more than 64 levels deep"), "{e}");
+        }
+        for text in [nested(10_000), "-".repeat(100_000) + "1", vec!["2"; 100_000].join("^")] {
+            assert!(Expr::parse(&text).unwrap_err().message.contains("characters long"));
+        }
+        let e = Expr::parse(&vec!["1"; 200_000].join("+")).unwrap_err();
+        assert!(e.message.contains("399999 characters long"), "{e}");
+        assert_eq!(eval(&vec!["1"; MAX_LENGTH / 2].join("+")), (MAX_LENGTH / 2) as f64);
+        let e = Expr::parse(&nested(MAX_DEPTH + 1)).unwrap_err();
+        assert_eq!(e.offset, MAX_DEPTH, "located at the first parenthesis too many");
     }
 }

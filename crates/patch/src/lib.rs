@@ -19,6 +19,7 @@ pub mod diag;
 pub mod expr;
 pub mod fields;
 pub mod input;
+mod load;
 mod modfile;
 pub mod params;
 pub mod patch;
@@ -27,6 +28,7 @@ pub mod signal;
 pub mod yaml;
 
 pub use diag::{closest, Diagnostic, Diagnostics, Location};
+pub use load::MAX_BASES;
 pub use modfile::ModFile;
 pub use params::{Parameter, Parameters};
 pub use patch::{parse_setting, Component, InputValue, Patch, Pen, RunDefaults, RunInput, Scope};

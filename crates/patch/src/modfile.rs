@@ -20,7 +20,8 @@
 
 use crate::diag::{closest, Diagnostic, Diagnostics};
 use crate::fields::{check_keys, expect_map, text};
-use crate::patch::{read, Component, Patch, RunInput};
+use crate::input::{read_text, TEXT_LIMIT};
+use crate::patch::{Component, Patch, RunInput};
 use crate::yaml::{self, Node, Value};
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
@@ -54,14 +55,14 @@ pub struct ModFile {
 
 impl ModFile {
     pub fn load(path: &Path) -> Result<ModFile, Diagnostics> {
-        Self::parse(&read(path)?, path)
+        Self::parse(&read_text(path, "the mod", TEXT_LIMIT)?, path)
     }
 
     /// Reads a mod from text; `path` names it in messages and anchors its relative paths.
     pub fn parse(text_in: &str, path: &Path) -> Result<ModFile, Diagnostics> {
         let file = Arc::new(path.to_path_buf());
-        let root = yaml::parse(text_in, &file)?;
         let mut diags = Diagnostics::default();
+        let Some(root) = yaml::read(text_in, &file, &mut diags) else { return Err(diags) };
         if expect_map(&root, "a mod file", &mut diags).is_none() {
             return Err(diags);
         }
@@ -171,7 +172,7 @@ impl Patch {
             }
         }
         if let Some(pens) = root.get("pens") {
-            self.read_pens(pens, &mut diags);
+            self.read_pens(pens, false, &mut diags);
         }
         if !diags.is_empty() {
             return Err(diags);

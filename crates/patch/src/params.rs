@@ -76,8 +76,8 @@ impl Parameters {
 
     pub fn parse(text_in: &str, path: &Path) -> Result<Parameters, Diagnostics> {
         let file = Arc::new(path.to_path_buf());
-        let root = yaml::parse(text_in, &file)?;
         let mut diags = Diagnostics::default();
+        let Some(root) = yaml::read(text_in, &file, &mut diags) else { return Err(diags) };
         check_keys(&root, &["title", "parameters", "source"], "a parameter file", None, &mut diags);
         let mut out =
             Parameters { title: root.get("title").and_then(|t| t.as_str()).map(str::to_string), entries: Vec::new() };
@@ -98,8 +98,7 @@ impl Parameters {
                 }
             };
             if !seen.insert(name.clone()) {
-                diags.push(Diagnostic::new(k.location.clone(), format!("parameter `{name}` is defined twice")));
-                continue;
+                continue; // the YAML reader has reported the name given twice
             }
             match out.read_entry(&name, v) {
                 Ok(p) => out.entries.push(p),
@@ -183,5 +182,6 @@ mod tests {
         let e = Parameters::parse("parameters:\n  a: {valu: 2}\n  b: c*2\n  b: 1\n", Path::new("p.yaml")).unwrap_err();
         assert_eq!(e.len(), 3, "{e}");
         assert!(e.to_string().contains("did you mean `value`?"));
+        assert!(e.to_string().contains("4:3: the key `b` is given twice in one mapping (first at line 3)"), "{e}");
     }
 }

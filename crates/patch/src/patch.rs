@@ -184,124 +184,7 @@ pub struct Patch {
     pub mods: Vec<String>,
 }
 
-const PATCH_KEYS: &[&str] = &[
-    "patch",
-    "title",
-    "description",
-    "source",
-    "parameters",
-    "time_scale",
-    "base",
-    "mods",
-    "inputs",
-    "components",
-    "pens",
-    "run",
-];
-
 impl Patch {
-    /// Loads a patch file with its parameter file, base and mods.
-    pub fn load(path: &Path) -> Result<Patch, Diagnostics> {
-        Self::load_nested(path, 0)
-    }
-
-    /// Reads a patch from text; `path` names it in messages and anchors its relative paths.
-    pub fn parse(text_in: &str, path: &Path) -> Result<Patch, Diagnostics> {
-        Self::parse_nested(text_in, path, 0)
-    }
-
-    fn load_nested(path: &Path, depth: usize) -> Result<Patch, Diagnostics> {
-        Self::parse_nested(&read(path)?, path, depth)
-    }
-
-    fn parse_nested(text_in: &str, path: &Path, depth: usize) -> Result<Patch, Diagnostics> {
-        let file = Arc::new(path.to_path_buf());
-        let root = yaml::parse(text_in, &file)?;
-        let mut diags = Diagnostics::default();
-        if expect_map(&root, "a patch file", &mut diags).is_none() {
-            return Err(diags);
-        }
-        check_keys(&root, PATCH_KEYS, "a patch", None, &mut diags);
-        let dir = path.parent().unwrap_or(Path::new("."));
-
-        let mut patch = match root.get("base") {
-            Some(b) if depth < 64 => match text(b, "`base`") {
-                Ok(b) => Self::load_nested(&dir.join(b), depth + 1)?,
-                Err(d) => return Err(d.into()),
-            },
-            Some(b) => {
-                return Err(Diagnostic::new(
-                    b.location.clone(),
-                    "more than 64 patches deep in `base`: the patches name each other in a circle",
-                )
-                .into())
-            }
-            None => Patch::empty(path),
-        };
-        patch.file = path.to_path_buf();
-        patch.name = match root.get("patch").and_then(|n| n.as_str()) {
-            Some(n) => n.to_string(),
-            None => path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default(),
-        };
-        if let Some(t) = root.get("title").and_then(|n| n.as_str()) {
-            patch.title = Some(t.to_string());
-        }
-        if let Some(p) = root.get("parameters") {
-            match text(p, "`parameters` (the parameter file)") {
-                Ok(f) => match Parameters::load(&dir.join(f)) {
-                    Ok(params) => patch.parameters = params,
-                    Err(e) => diags.extend(e),
-                },
-                Err(d) => diags.push(d),
-            }
-        }
-        if let Some(inputs) = root.get("inputs") {
-            patch.read_inputs(inputs, true, &mut diags);
-        }
-        if let Some(b) = root.get("time_scale") {
-            let expr = b.as_f64().is_none().then(|| b.as_str().map(str::to_string)).flatten();
-            patch.time_scale_expr = expr.map(|e| (e, b.location.clone()));
-            match patch.time_scale_value(b) {
-                Ok(v) => patch.time_scale = v,
-                Err(d) => diags.push(d),
-            }
-        }
-        if let Some(cs) = root.get("components") {
-            for (id, body) in expect_map(cs, "`components`", &mut diags).unwrap_or(&[]) {
-                if let Some(c) = Component::parse_entry(id, body, &mut diags) {
-                    if patch.components.iter().any(|o| o.id == c.id) && root.get("base").is_none() {
-                        diags.push(
-                            Diagnostic::new(c.location.clone(), "duplicate component id")
-                                .component(&c.id)
-                                .help("every component needs its own id; rename one of them"),
-                        );
-                        continue;
-                    }
-                    patch.put_component(c);
-                }
-            }
-        }
-        if let Some(pens) = root.get("pens") {
-            patch.read_pens(pens, &mut diags);
-        }
-        if let Some(run) = root.get("run") {
-            patch.read_run(run, &mut diags);
-        }
-        if !diags.is_empty() {
-            return Err(diags);
-        }
-        if let Some(mods) = root.get("mods") {
-            let Some(list) = mods.as_seq() else {
-                return Err(Diagnostic::new(mods.location.clone(), "`mods` must be a list of files").into());
-            };
-            for m in list {
-                let f = text(m, "a mod file").map_err(Diagnostics::from)?;
-                patch.apply_mod(&dir.join(f))?;
-            }
-        }
-        Ok(patch)
-    }
-
     /// A patch with nothing on it, named after `path`.
     pub fn empty(path: &Path) -> Patch {
         Patch {
@@ -387,7 +270,7 @@ impl Patch {
 
     /// β from its node: a positive number, or an expression over the parameters and the numeric
     /// run inputs.
-    fn time_scale_value(&self, node: &Node) -> Result<f64, Diagnostic> {
+    pub(crate) fn time_scale_value(&self, node: &Node) -> Result<f64, Diagnostic> {
         let v = match node.as_f64() {
             Some(v) => v,
             None => {
@@ -468,11 +351,15 @@ impl Patch {
         }
     }
 
-    pub(crate) fn read_pens(&mut self, node: &Node, diags: &mut Diagnostics) {
+    /// Reads `pens:`. An id given twice in the list is an error; one the patch already has
+    /// replaces it with `replace` (a derived patch), else is an error (a mod adds pens, as it
+    /// adds components).
+    pub(crate) fn read_pens(&mut self, node: &Node, replace: bool, diags: &mut Diagnostics) {
         let Some(items) = node.as_seq() else {
             diags.push(Diagnostic::new(node.location.clone(), "`pens` must be a list"));
             return;
         };
+        let mut seen: Vec<(String, usize)> = Vec::new();
         for item in items {
             check_keys(item, &["id", "label", "signal", "full_scale", "unit", "invert"], "a pen", None, diags);
             let get_text = |key: &str, diags: &mut Diagnostics| match item.get(key) {
@@ -497,6 +384,17 @@ impl Patch {
                 None => 1.0,
             };
             let (Some(id), Some(signal)) = (id, signal) else { continue };
+            if let Some((_, line)) = seen.iter().find(|(s, _)| *s == id) {
+                diags.push(
+                    Diagnostic::new(
+                        item.location.clone(),
+                        format!("pen `{id}` is listed twice (first at line {line})"),
+                    )
+                    .help("every pen needs its own id: it names a CSV column"),
+                );
+                continue;
+            }
+            seen.push((id.clone(), item.location.line));
             let pen = Pen {
                 label: item.get("label").and_then(|n| n.as_str()).unwrap_or(&id).to_string(),
                 unit: item.get("unit").and_then(|n| n.as_str()).unwrap_or("").to_string(),
@@ -507,13 +405,20 @@ impl Patch {
                 location: item.location.clone(),
             };
             match self.pens.iter_mut().find(|p| p.id == pen.id) {
-                Some(slot) => *slot = pen,
+                Some(slot) if replace => *slot = pen,
+                Some(_) => diags.push(
+                    Diagnostic::new(
+                        pen.location.clone(),
+                        format!("the mod adds pen `{}`, which the patch already has", pen.id),
+                    )
+                    .help("choose a new id for the pen"),
+                ),
                 None => self.pens.push(pen),
             }
         }
     }
 
-    fn read_run(&mut self, node: &Node, diags: &mut Diagnostics) {
+    pub(crate) fn read_run(&mut self, node: &Node, diags: &mut Diagnostics) {
         check_keys(node, &["t_end", "dt", "sample", "method"], "`run`", None, diags);
         let mut num = |key: &str| {
             let n = node.get(key)?;
@@ -572,7 +477,8 @@ impl Patch {
 
 /// Reads a `--set` value: a number, or a command signal in the YAML the patch uses.
 pub fn parse_setting(value: &str, what: &str) -> Result<InputValue, String> {
-    let node = yaml::parse(value, &Arc::new(PathBuf::from("--set"))).map_err(|d| d.message)?;
+    let node = yaml::parse(value, &Arc::new(PathBuf::from("--set")))
+        .map_err(|d| d.0.first().map(|d| d.message.clone()).unwrap_or_default())?;
     match node.as_f64() {
         Some(v) => Ok(InputValue::Number(v)),
         None => TimeFunction::from_node(&node, what)
@@ -617,8 +523,4 @@ fn read_range(name: &str, v: &Node, diags: &mut Diagnostics) -> (Option<(f64, f6
         }
     });
     (range, neutral)
-}
-
-pub(crate) fn read(path: &Path) -> Result<String, Diagnostics> {
-    crate::input::read_text(path, "the file", crate::input::TEXT_LIMIT).map_err(Diagnostics::from)
 }

@@ -56,8 +56,7 @@ pub struct Communicated {
 
 impl PotTable {
     pub fn load(path: &Path) -> Result<PotTable, Diagnostic> {
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| Diagnostic::new(Location::file_start(path), format!("cannot read the pot table: {e}")))?;
+        let text = crate::input::read_text(path, "the pot table", crate::input::TEXT_LIMIT)?;
         serde_yaml::from_str(&text).map_err(|e| {
             let (line, column) = e.location().map(|l| (l.line(), l.column())).unwrap_or((1, 1));
             Diagnostic::new(

@@ -3,10 +3,11 @@
 //! serde_yaml forgets positions once it has deserialised; a patch needs them so that every
 //! diagnostic can name its line. Only plain data is supported: scalars, sequences, mappings.
 
-use crate::diag::{Diagnostic, Location};
+use crate::diag::{Diagnostic, Diagnostics, Location};
+use std::collections::HashMap;
 use std::path::PathBuf;
 use std::sync::Arc;
-use yaml_rust2::parser::{Event, MarkedEventReceiver, Parser};
+use yaml_rust2::parser::{Event, Parser};
 use yaml_rust2::scanner::{Marker, TScalarStyle};
 
 /// A YAML node with the place it starts.
@@ -101,26 +102,74 @@ pub fn parse_number(text: &str) -> Option<f64> {
     t.replace('_', "").parse::<f64>().ok().filter(|v| v.is_finite())
 }
 
-/// Parses one YAML document into a located tree. A syntax error comes back located.
-pub fn parse(text: &str, file: &Arc<PathBuf>) -> Result<Node, Diagnostic> {
-    let mut builder = Builder { file: Arc::clone(file), stack: Vec::new(), root: None, alias: false };
+/// The deepest nesting of mappings and lists a file may have. A patch needs about five
+/// levels; far deeper text is no patch, and building it would only spend the stack.
+pub const MAX_DEPTH: usize = 64;
+
+/// Parses one YAML document into a located tree. A syntax error comes back located; so do a
+/// key given twice in one mapping (YAML would keep one silently), a second document, an alias
+/// and nesting beyond [`MAX_DEPTH`].
+pub fn parse(text: &str, file: &Arc<PathBuf>) -> Result<Node, Diagnostics> {
+    let mut diags = Diagnostics::default();
+    match read(text, file, &mut diags) {
+        Some(node) if diags.is_empty() => Ok(node),
+        _ => Err(diags),
+    }
+}
+
+/// As [`parse`], for a loader that goes on to find every other mistake too: the problems go
+/// to `diags`, and the tree comes back whenever it could be built (a key given twice, a second
+/// document or an alias leave one to read on; a syntax error or too deep a nesting do not).
+///
+/// The events are pulled one at a time and the tree is built on an explicit stack:
+/// yaml-rust2's own `Parser::load` recurses once per level, so a deep enough file would
+/// overflow the stack before any limit could be checked.
+pub fn read(text: &str, file: &Arc<PathBuf>, diags: &mut Diagnostics) -> Option<Node> {
+    let mut builder = Builder { file: Arc::clone(file), stack: Vec::new(), root: None, diags: Diagnostics::default() };
+    let mut complete = true;
     let mut parser = Parser::new_from_str(text);
-    if let Err(e) = parser.load(&mut builder, false) {
-        let m = e.marker();
-        return Err(Diagnostic::new(
-            Location::new(file, m.line().max(1), m.col() + 1),
-            format!("YAML syntax error: {}", e.info()),
-        )
-        .help("check the indentation and the `key: value` layout near this place"));
+    let mut documents = 0;
+    loop {
+        let (ev, mark) = match parser.next_token() {
+            Ok(e) => e,
+            Err(e) => {
+                let at = Location::new(file, e.marker().line().max(1), e.marker().col() + 1);
+                // The scanner's own limit on brackets inside brackets, read ahead of any event.
+                builder.diags.push(if e.info() == "recursion limit exceeded" {
+                    Diagnostic::new(at, format!("the YAML nests more than {MAX_DEPTH} levels deep here"))
+                        .help("a patch, a mod or a manifest needs a few levels; is this the right file?")
+                } else {
+                    Diagnostic::new(at, format!("YAML syntax error: {}", e.info()))
+                        .help("check the indentation and the `key: value` layout near this place")
+                });
+                complete = false;
+                break;
+            }
+        };
+        match ev {
+            Event::StreamEnd => break,
+            Event::DocumentStart => {
+                documents += 1;
+                if documents > 1 {
+                    builder.diags.push(
+                        Diagnostic::new(builder.loc(&mark), "a second YAML document starts here (after a `---` line)")
+                            .help("a file holds one document: remove the `---` line, or split the file in two"),
+                    );
+                    break;
+                }
+            }
+            ev => {
+                if let Err(d) = builder.event(ev, &mark) {
+                    builder.diags.push(d);
+                    complete = false;
+                    break;
+                }
+            }
+        }
     }
-    if builder.alias {
-        return Err(Diagnostic::new(
-            Location::new(file, 1, 1),
-            "YAML anchors and aliases are not supported in patch files",
-        )
-        .help("write each component out in full"));
-    }
-    Ok(builder.root.unwrap_or(Node { value: Value::Map(Vec::new()), location: Location::new(file, 1, 1) }))
+    diags.extend(builder.diags);
+    complete
+        .then(|| builder.root.unwrap_or(Node { value: Value::Map(Vec::new()), location: Location::new(file, 1, 1) }))
 }
 
 enum Open {
@@ -132,7 +181,7 @@ struct Builder {
     file: Arc<PathBuf>,
     stack: Vec<Open>,
     root: Option<Node>,
-    alias: bool,
+    diags: Diagnostics,
 }
 
 impl Builder {
@@ -150,39 +199,63 @@ impl Builder {
             },
         }
     }
-}
 
-impl MarkedEventReceiver for Builder {
-    fn on_event(&mut self, ev: Event, mark: Marker) {
+    fn open(&mut self, open: Open, at: Location) -> Result<(), Diagnostic> {
+        if self.stack.len() >= MAX_DEPTH {
+            return Err(Diagnostic::new(at, format!("the YAML nests more than {MAX_DEPTH} levels deep here"))
+                .help("a patch, a mod or a manifest needs a few levels; is this the right file?"));
+        }
+        self.stack.push(open);
+        Ok(())
+    }
+
+    /// Every key written twice in a mapping, located where it is written again.
+    fn check_keys(&mut self, entries: &[(Node, Node)]) {
+        let mut seen: HashMap<&str, &Location> = HashMap::with_capacity(entries.len());
+        for (k, _) in entries {
+            let Some(key) = k.as_str() else { continue };
+            if let Some(first) = seen.insert(key, &k.location) {
+                self.diags.push(
+                    Diagnostic::new(
+                        k.location.clone(),
+                        format!("the key `{key}` is given twice in one mapping (first at line {})", first.line),
+                    )
+                    .help("give each key once: YAML would silently keep only one of them"),
+                );
+            }
+        }
+    }
+
+    fn event(&mut self, ev: Event, mark: &Marker) -> Result<(), Diagnostic> {
+        let location = self.loc(mark);
         match ev {
             Event::Scalar(text, style, _, _) => {
                 let quoted = !matches!(style, TScalarStyle::Plain);
-                let location = self.loc(&mark);
                 self.add(Node { value: Value::Scalar { text, quoted }, location });
             }
-            Event::SequenceStart(..) => {
-                let l = self.loc(&mark);
-                self.stack.push(Open::Seq(l, Vec::new()));
-            }
-            Event::MappingStart(..) => {
-                let l = self.loc(&mark);
-                self.stack.push(Open::Map(l, Vec::new(), None));
-            }
+            Event::SequenceStart(..) => self.open(Open::Seq(location.clone(), Vec::new()), location)?,
+            Event::MappingStart(..) => self.open(Open::Map(location.clone(), Vec::new(), None), location)?,
             Event::SequenceEnd | Event::MappingEnd => {
                 let node = match self.stack.pop() {
                     Some(Open::Seq(location, items)) => Node { value: Value::Seq(items), location },
-                    Some(Open::Map(location, entries, _)) => Node { value: Value::Map(entries), location },
-                    None => return,
+                    Some(Open::Map(location, entries, _)) => {
+                        self.check_keys(&entries);
+                        Node { value: Value::Map(entries), location }
+                    }
+                    None => return Ok(()),
                 };
                 self.add(node);
             }
             Event::Alias(_) => {
-                self.alias = true;
-                let location = self.loc(&mark);
+                self.diags.push(
+                    Diagnostic::new(location.clone(), "YAML anchors and aliases are not supported in patch files")
+                        .help("write each component out in full"),
+                );
                 self.add(Node { value: Value::Scalar { text: String::new(), quoted: true }, location });
             }
             _ => {}
         }
+        Ok(())
     }
 }
 
@@ -214,7 +287,48 @@ mod tests {
     #[test]
     fn syntax_errors_are_located() {
         let e = parse("a: 1\nb: [1, 2\n", &file()).unwrap_err();
-        assert!(e.location.line >= 2, "{e}");
-        assert!(e.message.starts_with("YAML syntax error"));
+        assert!(e.0[0].location.line >= 2, "{e}");
+        assert!(e.0[0].message.starts_with("YAML syntax error"));
+    }
+
+    fn messages(text: &str) -> Vec<String> {
+        parse(text, &file())
+            .unwrap_err()
+            .0
+            .iter()
+            .map(|d| format!("{}:{}: {}", d.location.line, d.location.column, d.message))
+            .collect()
+    }
+
+    #[test]
+    fn deep_nesting_is_refused_without_recursion() {
+        // On a small stack, as the test threads and rayon workers have.
+        std::thread::Builder::new()
+            .stack_size(256 << 10)
+            .spawn(|| {
+                for text in ["- ".repeat(100_000) + "1", "[".repeat(100_000), "a: {".repeat(20_000)] {
+                    let m = messages(&text);
+                    assert!(m.iter().any(|m| m.contains("nests more than 64 levels deep")), "{m:?}");
+                }
+                let ok = "- ".repeat(MAX_DEPTH) + "1";
+                assert!(parse(&ok, &file()).is_ok());
+            })
+            .unwrap()
+            .join()
+            .unwrap();
+    }
+
+    #[test]
+    fn a_key_twice_a_second_document_and_aliases_are_errors() {
+        assert_eq!(
+            messages("a: 1\nb:\n  c: 1\n  c: 2\na: 3\n"),
+            [
+                "4:3: the key `c` is given twice in one mapping (first at line 3)",
+                "5:1: the key `a` is given twice in one mapping (first at line 1)"
+            ]
+        );
+        assert_eq!(messages("a: 1\n---\nb: 2\n"), ["2:1: a second YAML document starts here (after a `---` line)"]);
+        assert_eq!(messages("a: &x 1\nb: *x\n"), ["2:4: YAML anchors and aliases are not supported in patch files"]);
+        assert!(parse("---\na: 1\n...\n", &file()).is_ok(), "one document, marked");
     }
 }

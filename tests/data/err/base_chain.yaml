@@ -1,0 +1,4 @@
+# Ten patches deep in `base`: a chain, not a circle.
+base: chain/link0.yaml
+components:
+  top: {kind: constant, value: 0.5}

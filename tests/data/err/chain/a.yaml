@@ -1,0 +1,3 @@
+base: b.yaml
+components:
+  a: {kind: constant, value: 0.5}

@@ -1,0 +1,3 @@
+base: ../chain/a.yaml
+components:
+  b: {kind: constant, value: 0.5}

@@ -1,0 +1,3 @@
+base: link4.yaml
+components:
+  c3: {kind: constant, value: 0.4}

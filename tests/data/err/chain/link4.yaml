@@ -1,0 +1,3 @@
+base: link5.yaml
+components:
+  c4: {kind: constant, value: 0.5}

@@ -1,0 +1,3 @@
+base: link7.yaml
+components:
+  c6: {kind: constant, value: 0.7}

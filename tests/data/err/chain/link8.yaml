@@ -1,0 +1,3 @@
+base: link9.yaml
+components:
+  c8: {kind: constant, value: 0.9}

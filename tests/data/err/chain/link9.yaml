@@ -1,0 +1,2 @@
+components:
+  c9: {kind: constant, value: 0.10}

@@ -1,0 +1,3 @@
+components:
+  top: {kind: constant, value: 0.5}
+mods: [chain, chain/none.yaml]

@@ -1,0 +1,5 @@
+components:
+  ref: {kind: constant, value: 1}
+---
+components:
+  other: {kind: constant, value: 0.5}
