@@ -91,6 +91,27 @@ pub enum Layout {
     Strips,
 }
 
+impl Layout {
+    pub fn name(self) -> &'static str {
+        match self {
+            Layout::Overlay => "overlay",
+            Layout::Strips => "strips",
+        }
+    }
+}
+
+/// The most worker threads `--jobs` may ask for: far more than any machine's cores, and each
+/// thread costs its stack and a share of the work's memory.
+pub const MAX_JOBS: usize = 256;
+
+/// `--jobs N`: 1 to [`MAX_JOBS`].
+fn jobs(s: &str) -> Result<usize, String> {
+    match s.parse::<usize>() {
+        Ok(n) if (1..=MAX_JOBS).contains(&n) => Ok(n),
+        _ => Err(format!("give 1 to {MAX_JOBS} worker threads")),
+    }
+}
+
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum MethodArg {
     Rk4,
@@ -156,8 +177,8 @@ pub struct SweepArgs {
     /// Write one CSV per member, summary.csv and summary.json here (made as needed).
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
-    /// Worker threads (default: every core).
-    #[arg(long, value_name = "N")]
+    /// Worker threads (default: every core; at most 256).
+    #[arg(long, value_name = "N", value_parser = jobs)]
     pub jobs: Option<usize>,
     /// The chart's title (default: the patch's title and what is swept).
     #[arg(long)]
@@ -263,7 +284,7 @@ pub struct DiagnoseArgs {
     #[arg(long, value_name = "DIR", default_value = "diagnosis")]
     pub out: PathBuf,
     /// Worker threads (default: every core; at most 256).
-    #[arg(long, value_name = "N")]
+    #[arg(long, value_name = "N", value_parser = jobs)]
     pub jobs: Option<usize>,
     /// The hypothesis modifications (default: hypotheses/ beside the patch).
     #[arg(long, value_name = "DIR")]

@@ -51,13 +51,13 @@ pub fn xy_pairs(patch: &Patch, specs: &[String]) -> anyhow::Result<Vec<(String, 
     let mut bad = false;
     for spec in specs {
         let Some((x, y)) = spec.split_once(':').map(|(x, y)| (x.trim(), y.trim())) else {
-            eprintln!("error: --xy {spec}: write it as X_PEN:Y_PEN, e.g. --xy {}", ids[..ids.len().min(2)].join(":"));
+            errln!("error: --xy {spec}: write it as X_PEN:Y_PEN, e.g. --xy {}", ids[..ids.len().min(2)].join(":"));
             bad = true;
             continue;
         };
         for id in [x, y] {
             if !ids.contains(&id) {
-                eprintln!("error: --xy {spec}: the patch has no pen `{id}`; its pens are {}", ids.join(", "));
+                errln!("error: --xy {spec}: the patch has no pen `{id}`; its pens are {}", ids.join(", "));
                 bad = true;
             }
         }
@@ -88,9 +88,52 @@ pub fn xy_chart(rec: &Recording, title: &str, pairs: &[(String, String)]) -> XyC
 /// The format of a chart file, or an explanation and exit 2 (checked before a run).
 pub fn format_of(path: &Path) -> anyhow::Result<Format> {
     Format::from_path(path).map_err(|e| {
-        eprintln!("error: {e}");
+        errln!("error: {e}");
         Exit(2).into()
     })
+}
+
+/// `a·n + b` pixels, saturating.
+fn px(a: u32, n: usize, b: u32) -> u32 {
+    u32::try_from(n.max(1)).unwrap_or(u32::MAX).saturating_mul(a).saturating_add(b)
+}
+
+/// The recorder chart's size: strips 260 px a pen, the overlay one 700 px lane.
+pub fn recording_size(layout: Layout, pens: usize) -> (u32, u32) {
+    match layout {
+        Layout::Strips => (1400, px(260, pens, 0)),
+        Layout::Overlay => (1400, 700),
+    }
+}
+
+/// A chart of one 300 px lane per pen (compare, sweep).
+pub fn lanes_size(lanes: usize) -> (u32, u32) {
+    (1400, px(300, lanes, 60))
+}
+
+/// X–Y plots, three to a row.
+pub fn xy_size(plots: usize) -> (u32, u32) {
+    let (cols, rows) = XyChart::grid_of(plots);
+    (cols.saturating_mul(700), rows.saturating_mul(660).saturating_add(40))
+}
+
+/// Whether a chart of `size` can be drawn, before the run that feeds it; else what drives its
+/// size (`why`: "2000 pens on --layout strips") is explained, and exit 2.
+pub fn check_size(path: &Path, (w, h): (u32, u32), why: &str) -> anyhow::Result<()> {
+    patchboard_plot::check_size(w, h).map_err(|e| {
+        errln!("error: --plot {}: {why} need a chart of {w} × {h} px: {e}", path.display());
+        Exit(2).into()
+    })
+}
+
+/// Renders a chart in the format its path names and writes it through the one writer.
+pub fn write(
+    path: &Path,
+    render: impl FnOnce(Format) -> Result<Vec<u8>, patchboard_plot::PlotError>,
+) -> anyhow::Result<()> {
+    let bytes =
+        Format::from_path(path).and_then(render).map_err(|e| anyhow::anyhow!("cannot draw {}: {e}", path.display()))?;
+    crate::output::write_bytes(path, &bytes)
 }
 
 fn fmt_scale(v: f64) -> String {

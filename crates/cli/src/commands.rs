@@ -1,7 +1,8 @@
 //! Each subcommand: load, call the libraries, print.
 
 use crate::args::{CheckArgs, Cli, Command, DrawArgs, MethodArg, PatchArgs, Pots, PotsArgs, RunArgs, RunSettings};
-use crate::{charts, output, scaling, Exit};
+use crate::output::{self, Outputs};
+use crate::{charts, scaling, Exit};
 use anyhow::Context;
 use patchboard_engine::components::KINDS;
 use patchboard_engine::{BuildOptions, Machine, Method, PotMode, Run, RunConfig};
@@ -20,7 +21,7 @@ pub fn dispatch(cli: Cli) -> anyhow::Result<u8> {
         Command::Draw(a) => draw(&a),
         Command::Kinds => {
             for k in KINDS {
-                println!("{:<12} {}", k.name, k.summary);
+                outln!("{:<12} {}", k.name, k.summary);
             }
             Ok(0)
         }
@@ -30,12 +31,12 @@ pub fn dispatch(cli: Cli) -> anyhow::Result<u8> {
 /// The patch with its mods and `--set` overrides applied; diagnostics printed on failure.
 pub fn load_patch(a: &PatchArgs) -> anyhow::Result<Patch> {
     let mut patch = Patch::load(&a.patch).map_err(|d| {
-        eprintln!("{d}");
+        errln!("{d}");
         Exit(2)
     })?;
     for m in &a.over.mods {
         patch.apply_mod(m).map_err(|d| {
-            eprintln!("{d}");
+            errln!("{d}");
             Exit(2)
         })?;
     }
@@ -46,7 +47,7 @@ pub fn load_patch(a: &PatchArgs) -> anyhow::Result<Patch> {
             None => Err(format!("`--set {s}` must read NAME=VALUE")),
         };
         if let Err(m) = result {
-            eprintln!("error: --set {s}: {m}");
+            errln!("error: --set {s}: {m}");
             bad = true;
         }
     }
@@ -69,7 +70,7 @@ pub fn build_machine(patch: &Patch, a: &PatchArgs) -> anyhow::Result<Machine> {
         Pots::Computed => PotMode::Computed,
     };
     Machine::build(patch, &BuildOptions { pots, ..BuildOptions::default() }).map_err(|d| {
-        eprintln!("{d}");
+        errln!("{d}");
         Exit(2).into()
     })
 }
@@ -82,23 +83,28 @@ pub fn describe(patch: &Patch) -> String {
     s
 }
 
+/// The output checks of a command on `patch`: nothing it reads may be written over.
+pub fn outputs(patch: &PatchArgs) -> Outputs {
+    patch.over.mods.iter().fold(Outputs::new().reads(&patch.patch), |o, m| o.reads(m))
+}
+
 fn check(a: &CheckArgs) -> anyhow::Result<u8> {
     if let Some(path) = &a.scaling_json {
-        output::prepare_file(path, "--scaling-json")?;
+        outputs(&a.patch).file(path, "--scaling-json")?;
     }
     let patch = load_patch(&a.patch)?;
     let machine = build_machine(&patch, &a.patch)?;
     if !a.json {
-        println!(
+        outln!(
             "{}: {} components, {} integrators — ok; one evaluation computes {} blocks (pots and unit inverters folded into gains)",
             describe(&patch),
             machine.component_count(),
             machine.program().state_count(),
             machine.program().op_count()
         );
-        println!("evaluation order (integrators are states, updated last):");
+        outln!("evaluation order (integrators are states, updated last):");
         for (i, (id, kind)) in machine.order().enumerate() {
-            println!("{:>4}  {id:<14} {kind}", i + 1);
+            outln!("{:>4}  {id:<14} {kind}", i + 1);
         }
     }
     if !a.run {
@@ -106,21 +112,21 @@ fn check(a: &CheckArgs) -> anyhow::Result<u8> {
     }
     // The patch's own run: its `run:` defaults, every amplifier's peak kept.
     let cfg = RunConfig { peaks: true, ..run_config(&patch, &RunSettings::default())? };
-    let result = machine.run(&cfg).context("the run failed")?;
+    let result = run_machine(&machine, &cfg)?;
     let report = scaling::report(&machine, &result, &describe(&patch));
     if a.json {
-        println!("{}", serde_json::to_string_pretty(&report.json())?);
+        outln!("{}", serde_json::to_string_pretty(&report.json())?);
     } else {
-        println!();
-        print!("{}", report.text());
+        outln!();
+        out!("{}", report.text());
     }
     if let Some(path) = &a.scaling_json {
         write_scaling_json(path, &report)?;
         // Standard output holds the JSON alone with --json.
         if a.json {
-            eprintln!("wrote {}", path.display());
+            errln!("wrote {}", path.display());
         } else {
-            println!("wrote {}", path.display());
+            outln!("wrote {}", path.display());
         }
     }
     Ok(if result.overloads.is_empty() { 0 } else { 1 })
@@ -152,54 +158,75 @@ pub fn run_config(patch: &Patch, a: &RunSettings) -> anyhow::Result<RunConfig> {
         ..defaults
     };
     if let Err(e) = cfg.validate() {
-        eprintln!("error: {e}");
+        errln!("error: {e}");
         return Err(Exit(2).into());
     }
     Ok(cfg)
 }
 
+/// Runs `machine` on `cfg`, the settings checked against its program first (a sample-hold's
+/// period against the step budget): a bad setting is explained and exits 2.
+pub fn run_machine(machine: &Machine, cfg: &RunConfig) -> anyhow::Result<Run> {
+    if let Err(e) = cfg.validate_for(machine.program()) {
+        errln!("error: {e}");
+        return Err(Exit(2).into());
+    }
+    machine.run(cfg).context("the run failed")
+}
+
 fn run(a: &RunArgs) -> anyhow::Result<u8> {
     // Every output path is checked (its directory made) before the run, so a mistake costs no run.
+    let mut outs = outputs(&a.patch);
     if let Some(path) = &a.plot {
         charts::format_of(path)?;
-        output::prepare_file(path, "--plot")?;
+        outs.file(path, "--plot")?;
     }
     if let Some(path) = &a.csv {
-        output::prepare_file(path, "--csv")?;
+        outs.file(path, "--csv")?;
     }
     if let Some(path) = &a.scaling_json {
-        output::prepare_file(path, "--scaling-json")?;
+        outs.file(path, "--scaling-json")?;
     }
     let patch = load_patch(&a.patch)?;
     let pairs = charts::xy_pairs(&patch, &a.xy)?;
+    if let Some(path) = &a.plot {
+        match pairs.len() {
+            0 => charts::check_size(
+                path,
+                charts::recording_size(a.layout, patch.pens.len()),
+                &format!("{} pens on --layout {}", patch.pens.len(), a.layout.name()),
+            )?,
+            n => charts::check_size(path, charts::xy_size(n), &format!("{n} --xy plots"))?,
+        }
+    }
     let machine = build_machine(&patch, &a.patch)?;
     let scaling = a.scaling || a.scaling_json.is_some();
     let cfg = RunConfig { peaks: scaling, ..run_config(&patch, &a.run)? };
-    let result = machine.run(&cfg).context("the run failed")?;
+    let result = run_machine(&machine, &cfg)?;
     summary(&patch, &machine, &cfg, &result);
     if scaling {
         let report = scaling::report(&machine, &result, &describe(&patch));
-        print!("{}", report.text());
+        out!("{}", report.text());
         if let Some(path) = &a.scaling_json {
             write_scaling_json(path, &report)?;
-            println!("wrote {}", path.display());
+            outln!("wrote {}", path.display());
         }
     }
     if let Some(path) = &a.csv {
         output::write_atomic(path, |w| result.recording.write_csv(w))?;
-        println!("wrote {} ({} samples)", path.display(), result.recording.t.len());
+        outln!("wrote {} ({} samples)", path.display(), result.recording.t.len());
     }
     if let Some(path) = &a.plot {
         if pairs.is_empty() {
             let chart = charts::recording_chart(&result.recording, &describe(&patch), a.layout);
-            let strips = a.layout == crate::args::Layout::Strips;
-            chart.write(path, 1400, if strips { 260 * result.recording.pens.len().max(1) as u32 } else { 700 })?;
+            let (w, h) = charts::recording_size(a.layout, result.recording.pens.len());
+            charts::write(path, |f| chart.render(f, w, h))?;
         } else {
             let chart = charts::xy_chart(&result.recording, &describe(&patch), &pairs);
-            let (cols, rows) = chart.grid();
-            chart.write(path, 700 * cols, 660 * rows + 40)?;
+            let (w, h) = charts::xy_size(chart.plots.len());
+            charts::write(path, |f| chart.render(f, w, h))?;
         }
-        println!("wrote {}", path.display());
+        outln!("wrote {}", path.display());
     }
     Ok(if result.halted && !result.overloads.is_empty() && a.run.halt_on_overload { 3 } else { 0 })
 }
@@ -207,7 +234,7 @@ fn run(a: &RunArgs) -> anyhow::Result<u8> {
 /// `patchboard draw`: the schematic of the patch, against the patch without its `--mod`s.
 fn draw(a: &DrawArgs) -> anyhow::Result<u8> {
     crate::charts::format_of(&a.out)?;
-    output::prepare_file(&a.out, "--out")?;
+    outputs(&a.patch).file(&a.out, "--out")?;
     let patch = load_patch(&a.patch)?;
     let base = if a.patch.over.mods.is_empty() {
         None
@@ -219,11 +246,11 @@ fn draw(a: &DrawArgs) -> anyhow::Result<u8> {
     let started = std::time::Instant::now();
     let schematic = crate::draw::schematic(&patch, base.as_ref(), &describe(&patch));
     let layout = schematic.layout().map_err(|e| {
-        eprintln!("error: {e}");
+        errln!("error: {e}");
         Exit(2)
     })?;
-    schematic.write(&a.out)?;
-    println!(
+    charts::write(&a.out, |f| schematic.render(f))?;
+    outln!(
         "wrote {} ({} components, {} wires, {} layers, {} crossings, {} × {} px, {:.0} ms)",
         a.out.display(),
         layout.nodes.len(),
@@ -238,8 +265,8 @@ fn draw(a: &DrawArgs) -> anyhow::Result<u8> {
 }
 
 fn summary(patch: &Patch, machine: &Machine, cfg: &RunConfig, r: &Run) {
-    println!("{}", describe(patch));
-    println!(
+    outln!("{}", describe(patch));
+    outln!(
         "  {} components, {} integrators; {} of problem time by {} ({}), {} steps{}",
         machine.component_count(),
         machine.program().state_count(),
@@ -260,7 +287,7 @@ fn summary(patch: &Patch, machine: &Machine, cfg: &RunConfig, r: &Run) {
         let p = &rec.pens[i];
         let v = rec.physical(i);
         let (lo, hi) = v.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| (a.min(x), b.max(x)));
-        println!(
+        outln!(
             "  pen {:<10} {:>12.4} … {:<12.4} {:<8} final {:.4}",
             p.id,
             lo,
@@ -270,20 +297,20 @@ fn summary(patch: &Patch, machine: &Machine, cfg: &RunConfig, r: &Run) {
         );
     }
     if r.overloads.is_empty() {
-        println!("  overloads: none");
+        outln!("  overloads: none");
     } else {
         for o in r.overloads.iter().take(8) {
-            println!("  {o}");
+            outln!("  {o}");
         }
         if r.overloads.len() > 8 {
-            println!("  … and {} more amplifiers overloaded", r.overloads.len() - 8);
+            outln!("  … and {} more amplifiers overloaded", r.overloads.len() - 8);
         }
     }
     if r.halted {
         if r.overloads.is_empty() || !cfg.halt_on_overload {
-            println!("  halted at t = {:.4} s: the solution diverged", r.simulated);
+            outln!("  halted at t = {:.4} s: the solution diverged", r.simulated);
         } else {
-            println!("  halted at t = {:.4} s on overload", r.simulated);
+            outln!("  halted at t = {:.4} s on overload", r.simulated);
         }
     }
 }
@@ -293,7 +320,7 @@ fn pots(a: &PotsArgs) -> anyhow::Result<u8> {
     let beside = a.patch.patch.parent().map(|d| d.join("table2.yaml")).filter(|p| p.exists());
     let table = match a.table.clone().or(beside) {
         Some(path) => Some(PotTable::load(&path).map_err(|d| {
-            eprintln!("{d}");
+            errln!("{d}");
             Exit(2)
         })?),
         None => None,
@@ -301,14 +328,14 @@ fn pots(a: &PotsArgs) -> anyhow::Result<u8> {
     let tol = table.as_ref().map_or(5e-4, |t| t.tolerance);
     let rows = potcheck::check(&patch, table.as_ref(), tol);
     if a.json {
-        println!("{}", serde_json::to_string_pretty(&rows)?);
+        outln!("{}", serde_json::to_string_pretty(&rows)?);
     } else {
         let f = |v: Option<f64>| v.map_or("—".to_string(), |v| format!("{v:.4}"));
-        println!("{}: pot settings against their expressions (Table I) and the published table", describe(&patch));
-        println!("tolerance ±{tol} (agreement of setting, computed and published values)\n");
-        println!("{:<7} {:<58} {:>9} {:>9} {:>9}  status", "pot", "expression", "computed", "setting", "published");
+        outln!("{}: pot settings against their expressions (Table I) and the published table", describe(&patch));
+        outln!("tolerance ±{tol} (agreement of setting, computed and published values)\n");
+        outln!("{:<7} {:<58} {:>9} {:>9} {:>9}  status", "pot", "expression", "computed", "setting", "published");
         for r in &rows {
-            println!(
+            outln!(
                 "{:<7} {:<58} {:>9} {:>9} {:>9}  {}",
                 r.pot,
                 r.expression.as_deref().unwrap_or("—"),
@@ -321,11 +348,11 @@ fn pots(a: &PotsArgs) -> anyhow::Result<u8> {
                 }
             );
             if let Some(reason) = r.reason.as_ref().filter(|_| !r.ok()) {
-                println!("        ↳ {reason}");
+                outln!("        ↳ {reason}");
             }
         }
         let bad = rows.iter().filter(|r| !r.ok()).count();
-        println!("\n{} pots, {} ok, {} out of tolerance", rows.len(), rows.len() - bad, bad);
+        outln!("\n{} pots, {} ok, {} out of tolerance", rows.len(), rows.len() - bad, bad);
     }
     Ok(if rows.iter().all(|r| r.ok()) { 0 } else { 1 })
 }

@@ -3,8 +3,9 @@
 //! (written after it) to it alone, and its label says them.
 
 use crate::args::CompareArgs;
-use crate::commands::{build_machine, load_patch, run_config};
-use crate::output::{prepare_file, write_atomic};
+use crate::charts;
+use crate::commands::{build_machine, load_patch, run_config, run_machine};
+use crate::output::{write_atomic, Outputs};
 use patchboard_patch::Patch;
 use patchboard_plot::{Chart, Lane, Trace};
 
@@ -39,12 +40,14 @@ fn labels(patch: &Patch, own_mods: usize, own_sets: &[String]) -> (String, Strin
 }
 
 pub fn compare(a: &CompareArgs) -> anyhow::Result<u8> {
+    let reads = a.patches.iter().chain(&a.over.mods).chain(a.own.iter().flat_map(|(m, _)| m));
+    let mut outs = reads.fold(Outputs::new(), |o, p| o.reads(p));
     if let Some(path) = &a.plot {
         crate::charts::format_of(path)?;
-        prepare_file(path, "--plot")?;
+        outs.file(path, "--plot")?;
     }
     if let Some(path) = &a.csv {
-        prepare_file(path, "--csv")?;
+        outs.file(path, "--csv")?;
     }
     let mut runs = Vec::new();
     for (k, path) in a.patches.iter().enumerate() {
@@ -55,7 +58,11 @@ pub fn compare(a: &CompareArgs) -> anyhow::Result<u8> {
         let patch = load_patch(&args)?;
         let machine = build_machine(&patch, &args)?;
         let cfg = run_config(&patch, &a.run)?;
-        let run = machine.run(&cfg)?;
+        if let (0, Some(path)) = (k, &a.plot) {
+            let n = if a.pens.is_empty() { patch.pens.len() } else { a.pens.len() };
+            charts::check_size(path, charts::lanes_size(n), &format!("{n} lanes (one per pen)"))?;
+        }
+        let run = run_machine(&machine, &cfg)?;
         let (name, legend) = labels(&patch, own_mods.len(), &own_sets);
         runs.push((name, legend, run));
     }
@@ -65,7 +72,7 @@ pub fn compare(a: &CompareArgs) -> anyhow::Result<u8> {
     } else {
         a.pens.clone()
     };
-    println!("{:<w$} {:<12} {:>12} {:>12} {:>12} {:>7}  overloads", "run", "pen", "max |x|", "RMS", "travel", "rises");
+    outln!("{:<w$} {:<12} {:>12} {:>12} {:>12} {:>7}  overloads", "run", "pen", "max |x|", "RMS", "travel", "rises");
     for (name, _, run) in &runs {
         for pen in &pens {
             let Some(i) = run.recording.pen(pen) else {
@@ -73,7 +80,7 @@ pub fn compare(a: &CompareArgs) -> anyhow::Result<u8> {
             };
             let s = stats(&run.recording.physical(i));
             let unit = &run.recording.pens[i].unit;
-            println!(
+            outln!(
                 "{name:<w$} {:<12} {:>12} {:>12} {:>12} {:>7}  {}",
                 format!("{pen} [{unit}]"),
                 format!("{:.4}", s.peak),
@@ -84,7 +91,7 @@ pub fn compare(a: &CompareArgs) -> anyhow::Result<u8> {
             );
         }
     }
-    println!(
+    outln!(
         "max |x|, RMS over the run; travel = Σ|Δx| between samples; rises = upward crossings of 0 (e.g. gear starts)"
     );
     if let Some(path) = &a.plot {
@@ -106,8 +113,9 @@ pub fn compare(a: &CompareArgs) -> anyhow::Result<u8> {
             .collect();
         let title = a.title.clone().unwrap_or_else(|| default_title(runs.iter().map(|r| r.1.as_str())));
         let chart = Chart { title, lanes };
-        chart.write(path, 1400, 300 * pens.len().max(1) as u32 + 60)?;
-        println!("wrote {}", path.display());
+        let (w, h) = charts::lanes_size(pens.len());
+        charts::write(path, |f| chart.render(f, w, h))?;
+        outln!("wrote {}", path.display());
     }
     if let Some(path) = &a.csv {
         write_atomic(path, |w| {
@@ -131,7 +139,7 @@ pub fn compare(a: &CompareArgs) -> anyhow::Result<u8> {
             }
             Ok(())
         })?;
-        println!("wrote {}", path.display());
+        outln!("wrote {}", path.display());
     }
     Ok(0)
 }

@@ -28,20 +28,17 @@ fn set_file(name: &str) -> bool {
 
 /// Prints diagnostics and gives the exit code of bad input.
 fn bad(d: impl std::fmt::Display) -> anyhow::Error {
-    eprintln!("{d}");
+    errln!("{d}");
     Exit(2).into()
 }
 
 fn bad_message(m: impl std::fmt::Display) -> anyhow::Error {
-    eprintln!("error: {m}");
+    errln!("error: {m}");
     Exit(2).into()
 }
 
 pub fn diagnose(a: &DiagnoseArgs) -> anyhow::Result<u8> {
     if let Some(n) = a.jobs {
-        if !(1..=256).contains(&n) {
-            return Err(bad_message(format!("--jobs {n}: give 1 to 256 worker threads")));
-        }
         rayon::ThreadPoolBuilder::new().num_threads(n).build_global().context("cannot set the number of jobs")?;
     }
     let set = RecordingSet::load(&a.data).map_err(bad)?;
@@ -135,12 +132,12 @@ pub fn diagnose(a: &DiagnoseArgs) -> anyhow::Result<u8> {
     files.extend(charts::charts(&set, &base_pred, &ext_pred, &d, &scales, &units)?);
     outdir::write(&a.out, &files)?;
 
-    println!("symptoms:");
+    outln!("symptoms:");
     for s in &sentences {
-        println!("  {s}");
+        outln!("  {s}");
     }
-    println!("ranking (each hypothesis alone; ΔBIC against the patch as it is, held-out error):");
-    println!(
+    outln!("ranking (each hypothesis alone; ΔBIC against the patch as it is, held-out error):");
+    outln!(
         "  {:<24} {:>10} {:>9}   fitted",
         "patch as it is",
         "0.0",
@@ -154,7 +151,7 @@ pub fn diagnose(a: &DiagnoseArgs) -> anyhow::Result<u8> {
             .zip(&r.fit.values)
             .map(|(p, v)| format!("{} = {}", p.symbol, report::sig(*v)))
             .collect();
-        println!(
+        outln!(
             "  {:<24} {:>10.1} {:>9}   {}",
             r.hypothesis.id,
             r.delta_bic,
@@ -162,8 +159,8 @@ pub fn diagnose(a: &DiagnoseArgs) -> anyhow::Result<u8> {
             params.join(", ")
         );
     }
-    println!("verdict: {}", report::verdict_text(&d, &patch));
-    println!(
+    outln!("verdict: {}", report::verdict_text(&d, &patch));
+    outln!(
         "diagnosed {} runs in {elapsed:.1} s ({:.0} simulations of the set); wrote {}/report.json, report.md, extended.yaml and charts",
         set.runs.len(),
         d.simulations,
@@ -230,7 +227,7 @@ pub fn synth(a: &SynthArgs) -> anyhow::Result<u8> {
     let out_abs = parent.canonicalize()?.join(a.out.file_name().unwrap_or_default());
     let rel = relative_to(&out_abs, &a.patch.canonicalize()?);
     outdir::write(&a.out, &set.files(Some(&rel)))?;
-    println!(
+    outln!(
         "wrote {} runs to {} ({} Hz, channels {})",
         set.runs.len(),
         a.out.display(),

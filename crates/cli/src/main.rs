@@ -1,6 +1,9 @@
 //! `patchboard`: the command line. Glue only: parse arguments, call the libraries, print,
 //! choose the exit code (0 ok, 1 failed, 2 bad patch or input, 3 halted on overload).
 
+#[macro_use]
+mod console;
+
 mod args;
 mod charts;
 mod commands;
@@ -27,22 +30,24 @@ impl std::fmt::Display for Exit {
 impl std::error::Error for Exit {}
 
 fn main() -> ExitCode {
-    // Behave like other command-line tools when the reader of our output goes away
-    // (`patchboard check … | head`): end quietly instead of failing on a broken pipe.
-    #[cfg(unix)]
-    // SAFETY: restoring the default disposition of SIGPIPE before any thread starts.
-    unsafe {
-        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
-    }
+    // SIGPIPE stays ignored (Rust's default): a reader that goes away (`patchboard run … |
+    // head -1`) makes printing fail quietly in `console`, and the run still writes its files.
     let cli = args::parse();
-    match commands::dispatch(cli) {
-        Ok(code) => ExitCode::from(code),
+    let code = match commands::dispatch(cli) {
+        Ok(code) => code,
         Err(e) => match e.downcast_ref::<Exit>() {
-            Some(Exit(code)) => ExitCode::from(*code),
+            Some(Exit(code)) => *code,
             None => {
-                eprintln!("error: {e:#}");
-                ExitCode::from(1)
+                errln!("error: {e:#}");
+                1
             }
         },
+    };
+    match console::finish() {
+        Some(e) => {
+            errln!("error: cannot write to standard output: {e}");
+            ExitCode::from(code.max(1))
+        }
+        None => ExitCode::from(code),
     }
 }

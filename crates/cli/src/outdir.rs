@@ -44,9 +44,18 @@ fn parent(dir: &Path) -> PathBuf {
 
 /// Writes `files` (name, bytes) as the whole content of `dir`.
 pub fn write(dir: &Path, files: &[(String, Vec<u8>)]) -> anyhow::Result<()> {
+    for (i, (f, _)) in files.iter().enumerate() {
+        let plain = !f.is_empty() && !f.starts_with('.') && !f.contains(['/', '\\']);
+        if !plain || files[..i].iter().any(|(g, _)| g == f) {
+            bail!(
+                "cannot write {}: `{f}` is no file name of its own (empty, hidden, a path, or given twice)",
+                dir.display()
+            );
+        }
+    }
     let name = dir.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_else(|| "out".into());
     let base = parent(dir);
-    clean_stale(&base, &name);
+    crate::output::clean_stale(&base);
     let tmp = base.join(format!(".{name}.tmp-{}", std::process::id()));
     let result = (|| -> std::io::Result<()> {
         std::fs::create_dir_all(&tmp)?;
@@ -100,32 +109,4 @@ fn swap_in(tmp: &Path, dir: &Path) -> std::io::Result<()> {
     std::fs::rename(dir, &old)?;
     std::fs::rename(tmp, dir)?;
     std::fs::remove_dir_all(old)
-}
-
-/// Removes temporaries of `name` in `base` left by a process that no longer runs.
-fn clean_stale(base: &Path, name: &str) {
-    let Ok(entries) = std::fs::read_dir(base) else { return };
-    for e in entries.filter_map(|e| e.ok()) {
-        let f = e.file_name().to_string_lossy().into_owned();
-        let Some(rest) = f.strip_prefix(&format!(".{name}.")) else { continue };
-        let pid = rest.strip_prefix("tmp-").or_else(|| rest.strip_prefix("old-")).and_then(|p| p.parse::<u32>().ok());
-        if let Some(pid) = pid {
-            if pid != std::process::id() && !alive(pid) {
-                let _ = std::fs::remove_dir_all(e.path());
-            }
-        }
-    }
-}
-
-#[cfg(unix)]
-fn alive(pid: u32) -> bool {
-    // SAFETY: signal 0 only asks whether the process exists.
-    unsafe {
-        libc::kill(pid as libc::pid_t, 0) == 0 || std::io::Error::last_os_error().raw_os_error() == Some(libc::EPERM)
-    }
-}
-
-#[cfg(not(unix))]
-fn alive(_: u32) -> bool {
-    true
 }

@@ -7,8 +7,9 @@
 //! time are defined in [`summarise`] and [`settling`].
 
 use crate::args::SweepArgs;
-use crate::commands::{build_machine, describe, load_patch, run_config};
-use crate::output::{prepare_dir, prepare_file, write_atomic};
+use crate::charts;
+use crate::commands::{build_machine, describe, load_patch, outputs, run_config};
+use crate::output::write_atomic;
 use crate::Exit;
 use anyhow::Context;
 use patchboard_engine::recorder::sample_time;
@@ -188,9 +189,10 @@ struct Member {
 }
 
 pub fn sweep(a: &SweepArgs) -> anyhow::Result<u8> {
+    let mut outs = outputs(&a.patch);
     if let Some(path) = &a.plot {
-        crate::charts::format_of(path)?;
-        prepare_file(path, "--plot")?;
+        charts::format_of(path)?;
+        outs.file(path, "--plot")?;
     }
     let varies = varies(&a.vary)?;
     let patch = load_patch(&a.patch)?;
@@ -198,9 +200,12 @@ pub fn sweep(a: &SweepArgs) -> anyhow::Result<u8> {
     let cfg = run_config(&patch, &a.run)?;
     check_names(&machine, &varies, &a.patch.over.sets)?;
     let pens = pens(&machine, &a.pens)?;
+    if let Some(path) = &a.plot {
+        charts::check_size(path, charts::lanes_size(pens.len()), &format!("{} lanes (one per pen)", pens.len()))?;
+    }
     let members = grid(&varies);
     if members.len() > MAX_MEMBERS {
-        eprintln!("error: the --vary grid has {} members, more than {MAX_MEMBERS}: use fewer values", members.len());
+        errln!("error: the --vary grid has {} members, more than {MAX_MEMBERS}: use fewer values", members.len());
         return Err(Exit(2).into());
     }
     // Every member set before any run: a value a name cannot take is an error now.
@@ -212,7 +217,7 @@ pub fn sweep(a: &SweepArgs) -> anyhow::Result<u8> {
         match m.set_many(settings) {
             Ok(()) => machines.push(m),
             Err(d) => {
-                eprintln!("error: --vary {}: {d}", label(&varies, values));
+                errln!("error: --vary {}: {d}", label(&varies, values));
                 bad = true;
             }
         }
@@ -221,9 +226,24 @@ pub fn sweep(a: &SweepArgs) -> anyhow::Result<u8> {
         return Err(Exit(2).into());
     }
     if let Some(dir) = &a.out {
-        prepare_dir(dir, "--out")?;
+        outs.dir(dir, "--out")?;
+        let mut stems = std::collections::HashSet::new();
+        for values in &members {
+            let stem = file_stem(&varies, values);
+            if !stems.insert(stem.clone()) {
+                errln!("error: --out: two members would both write {stem}.csv: give values that differ as file names");
+                return Err(Exit(2).into());
+            }
+        }
+        for name in stems.iter().map(|s| format!("{s}.csv")).chain(["summary.csv".into(), "summary.json".into()]) {
+            outs.file(&dir.join(name), "--out")?;
+        }
     }
     let started = std::time::Instant::now();
+    if let Err(e) = cfg.validate_for(machine.program()) {
+        errln!("error: {e}");
+        return Err(Exit(2).into());
+    }
     let runs = run_all(machines, &cfg, a.jobs)?;
     let elapsed = started.elapsed().as_secs_f64();
     let members: Vec<Member> = members
@@ -238,7 +258,7 @@ pub fn sweep(a: &SweepArgs) -> anyhow::Result<u8> {
         })
         .collect();
     let names: Vec<&str> = varies.iter().map(|v| v.name.as_str()).collect();
-    println!(
+    outln!(
         "{}: sweep of {} — {} members, {:.3} s of problem time each, run in {:.0} ms on {} thread(s)",
         describe(&patch),
         names.join(" × "),
@@ -247,7 +267,7 @@ pub fn sweep(a: &SweepArgs) -> anyhow::Result<u8> {
         elapsed * 1e3,
         a.jobs.unwrap_or_else(rayon::current_num_threads)
     );
-    print!("{}", table(&members));
+    out!("{}", table(&members));
     if let Some(dir) = &a.out {
         for m in &members {
             let path = dir.join(format!("{}.csv", m.stem));
@@ -258,12 +278,13 @@ pub fn sweep(a: &SweepArgs) -> anyhow::Result<u8> {
         let json = dir.join("summary.json");
         let value = summary_json(&describe(&patch), &varies, &members);
         write_atomic(&json, |w| writeln!(w, "{}", serde_json::to_string_pretty(&value).expect("JSON")))?;
-        println!("wrote {} member CSVs, {} and {}", members.len(), csv.display(), json.display());
+        outln!("wrote {} member CSVs, {} and {}", members.len(), csv.display(), json.display());
     }
     if let Some(path) = &a.plot {
         let title = a.title.clone().unwrap_or_else(|| format!("{}: {} swept", describe(&patch), names.join(" × ")));
-        chart(&members, &pens, title).write(path, 1400, 300 * pens.len().max(1) as u32 + 60)?;
-        println!("wrote {}", path.display());
+        let (chart, (w, h)) = (chart(&members, &pens, title), charts::lanes_size(pens.len()));
+        charts::write(path, |f| chart.render(f, w, h))?;
+        outln!("wrote {}", path.display());
     }
     let halted = members.iter().any(|m| m.run.halted && !m.run.overloads.is_empty());
     Ok(if halted && a.run.halt_on_overload { 3 } else { 0 })
@@ -275,12 +296,12 @@ fn varies(specs: &[String]) -> anyhow::Result<Vec<Vary>> {
     for spec in specs {
         match parse_vary(spec) {
             Ok(v) if out.iter().any(|o| o.name == v.name) => {
-                eprintln!("error: --vary {spec}: `{}` is varied twice; give its values in one --vary", v.name);
+                errln!("error: --vary {spec}: `{}` is varied twice; give its values in one --vary", v.name);
                 bad = true;
             }
             Ok(v) => out.push(v),
             Err(m) => {
-                eprintln!("error: --vary {spec}: {m}");
+                errln!("error: --vary {spec}: {m}");
                 bad = true;
             }
         }
@@ -301,7 +322,7 @@ fn check_names(machine: &Machine, varies: &[Vary], sets: &[String]) -> anyhow::R
                 Some(s) => format!("did you mean `{s}`?"),
                 None => format!("the names it takes are {}", known.join(", ")),
             };
-            eprintln!(
+            errln!(
                 "error: --vary {}: `{}` is no run input, parameter or pot of patch `{}`; {hint}",
                 v.name,
                 v.name,
@@ -310,7 +331,7 @@ fn check_names(machine: &Machine, varies: &[Vary], sets: &[String]) -> anyhow::R
             bad = true;
         }
         if let Some(s) = sets.iter().find(|s| s.split_once('=').is_some_and(|(n, _)| n.trim() == v.name)) {
-            eprintln!("error: --vary {0} and --set {s} both set `{0}`: drop one", v.name);
+            errln!("error: --vary {0} and --set {s} both set `{0}`: drop one", v.name);
             bad = true;
         }
     }
@@ -329,7 +350,7 @@ fn pens(machine: &Machine, asked: &[String]) -> anyhow::Result<Vec<String>> {
     let unknown: Vec<&String> = asked.iter().filter(|p| !ids.contains(p)).collect();
     if !unknown.is_empty() {
         for p in unknown {
-            eprintln!("error: --pen {p}: the patch has no pen `{p}`; its pens are {}", ids.join(", "));
+            errln!("error: --pen {p}: the patch has no pen `{p}`; its pens are {}", ids.join(", "));
         }
         return Err(Exit(2).into());
     }

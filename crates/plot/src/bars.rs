@@ -5,7 +5,6 @@ use crate::render::{self, Figure, Format};
 use crate::PlotError;
 use plotters::coord::Shift;
 use plotters::prelude::*;
-use std::path::Path;
 
 /// Labelled bars, drawn top to bottom in the order given.
 #[derive(Debug, Clone, PartialEq)]
@@ -18,16 +17,6 @@ pub struct Bars {
 impl Bars {
     pub fn render(&self, format: Format, width: u32, height: u32) -> Result<Vec<u8>, PlotError> {
         render::render(self, format, width, height)
-    }
-
-    /// Renders by the file's extension (`.png`, `.svg`) and writes it whole or not at all.
-    pub fn write(&self, path: &Path, width: u32, height: u32) -> Result<(), PlotError> {
-        render::write(self, path, width, height)
-    }
-
-    /// Writes a PNG whatever the extension (the name callers had before SVG).
-    pub fn write_png(&self, path: &Path, width: u32, height: u32) -> Result<(), PlotError> {
-        render::write_as(self, Format::Png, path, width, height)
     }
 }
 

@@ -5,8 +5,8 @@
 //! another, [`Bars`] a ranking, and a [`Schematic`] boxes and wires laid out left to right.
 //! Nothing here knows of patches or machines: the caller hands over numbers and labels, so the
 //! same code draws a run's pens (overlay or strips), a diagnosis's measured-against-simulated
-//! lanes and a patch board. Rendering returns bytes and does no I/O; `write` picks the format
-//! from the file's extension and writes the file whole or not at all. DejaVu Sans is embedded
+//! lanes and a patch board. Rendering returns bytes and does no I/O ([`Format::from_path`]
+//! reads the format a file's extension names; the caller writes the file). DejaVu Sans is embedded
 //! and registered once, so no system font or library is needed.
 //!
 //! ```
@@ -31,9 +31,9 @@ mod xy;
 
 pub use bars::Bars;
 pub use lanes::clip;
-pub use render::{check_size, write_atomic, Format, MAX_PIXELS, MAX_SIDE};
+pub use render::{check_size, Format, MAX_PIXELS, MAX_SIDE};
 pub use schematic::{Edge, Layout, Node, Placed, Schematic, Symbol, Wire};
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 pub use xy::{XyChart, XyPlot, XyTrace};
 
 /// Why a figure could not be rendered or written.
@@ -52,10 +52,6 @@ pub enum PlotError {
     UnknownFormat { path: PathBuf },
     #[error("cannot lay out the schematic: {0}")]
     Schematic(String),
-    #[error("cannot write {path}: {source}")]
-    Chart { path: PathBuf, source: Box<PlotError> },
-    #[error("cannot write {path}: {source}")]
-    Io { path: PathBuf, source: std::io::Error },
 }
 
 /// One line on a lane.
@@ -120,15 +116,5 @@ impl Chart {
     /// The chart as PNG or SVG bytes.
     pub fn render(&self, format: Format, width: u32, height: u32) -> Result<Vec<u8>, PlotError> {
         render::render(self, format, width, height)
-    }
-
-    /// Renders by the file's extension (`.png`, `.svg`) and writes it whole or not at all.
-    pub fn write(&self, path: &Path, width: u32, height: u32) -> Result<(), PlotError> {
-        render::write(self, path, width, height)
-    }
-
-    /// Writes a PNG whatever the extension (the name callers had before SVG).
-    pub fn write_png(&self, path: &Path, width: u32, height: u32) -> Result<(), PlotError> {
-        render::write_as(self, Format::Png, path, width, height)
     }
 }

@@ -1,7 +1,6 @@
-//! From a figure to bytes (PNG or SVG), and from bytes to a file written whole or not at all.
-//!
-//! Every figure draws through one generic function, so a chart, a bar chart, an X–Y plot and
-//! a schematic come out the same in both formats; rendering does no I/O of its own.
+//! From a figure to bytes (PNG or SVG). Every figure draws through one generic function, so a
+//! chart, a bar chart, an X–Y plot and a schematic come out the same in both formats. Nothing
+//! here touches a file: the caller writes the bytes (the CLI through its one writer).
 
 use crate::raster::Raster;
 use crate::PlotError;
@@ -90,33 +89,4 @@ fn encode_png(rgb: &[u8], width: u32, height: u32) -> Result<Vec<u8>, PlotError>
     writer.write_image_data(rgb).map_err(fail)?;
     writer.finish().map_err(fail)?;
     Ok(out)
-}
-
-/// Renders by the path's extension and writes the file whole or not at all.
-pub(crate) fn write(fig: &impl Figure, path: &Path, width: u32, height: u32) -> Result<(), PlotError> {
-    write_as(fig, Format::from_path(path)?, path, width, height)
-}
-
-pub(crate) fn write_as(
-    fig: &impl Figure,
-    format: Format,
-    path: &Path,
-    width: u32,
-    height: u32,
-) -> Result<(), PlotError> {
-    let bytes = render(fig, format, width, height)
-        .map_err(|e| PlotError::Chart { path: path.to_path_buf(), source: e.into() })?;
-    write_atomic(path, &bytes)
-}
-
-/// Writes into a temporary file beside `path`, then renames it into place.
-pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), PlotError> {
-    let dir = path.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(Path::new("."));
-    let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_else(|| "chart".into());
-    let tmp = dir.join(format!(".{name}.{}.tmp", std::process::id()));
-    let result = std::fs::write(&tmp, bytes).and_then(|()| std::fs::rename(&tmp, path));
-    result.map_err(|source| {
-        let _ = std::fs::remove_file(&tmp);
-        PlotError::Io { path: path.to_path_buf(), source }
-    })
 }

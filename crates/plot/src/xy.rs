@@ -7,7 +7,6 @@ use crate::render::{self, Figure, Format};
 use crate::PlotError;
 use plotters::coord::Shift;
 use plotters::prelude::*;
-use std::path::Path;
 
 /// One pen pair: y against x, sample by sample.
 #[derive(Debug, Clone, PartialEq)]
@@ -65,18 +64,18 @@ pub struct XyChart {
 impl XyChart {
     /// Columns and rows of the grid the plots are drawn in.
     pub fn grid(&self) -> (u32, u32) {
-        let n = self.plots.len().max(1) as u32;
+        Self::grid_of(self.plots.len())
+    }
+
+    /// Columns and rows of the grid for `plots` plots.
+    pub fn grid_of(plots: usize) -> (u32, u32) {
+        let n = u32::try_from(plots.max(1)).unwrap_or(u32::MAX);
         let cols = n.min(3);
         (cols, n.div_ceil(cols))
     }
 
     pub fn render(&self, format: Format, width: u32, height: u32) -> Result<Vec<u8>, PlotError> {
         render::render(self, format, width, height)
-    }
-
-    /// Renders by the file's extension (`.png`, `.svg`) and writes it whole or not at all.
-    pub fn write(&self, path: &Path, width: u32, height: u32) -> Result<(), PlotError> {
-        render::write(self, path, width, height)
     }
 }
 

@@ -13,7 +13,6 @@ mod route;
 use crate::render::{self, Figure, Format};
 use crate::PlotError;
 pub use layout::{Layout, Placed, Wire};
-use std::path::Path;
 
 /// The drawing of a component.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -134,13 +133,6 @@ impl Schematic {
         let layout = self.layout()?;
         let (w, h) = (layout.width, layout.height);
         render::render(&Drawing { schematic: self, layout }, format, w, h)
-    }
-
-    /// Renders by the file's extension (`.png`, `.svg`) and writes it whole or not at all.
-    pub fn write(&self, path: &Path) -> Result<(), PlotError> {
-        let format = Format::from_path(path)?;
-        let bytes = self.render(format).map_err(|e| PlotError::Chart { path: path.to_path_buf(), source: e.into() })?;
-        render::write_atomic(path, &bytes)
     }
 }
 
