@@ -6,6 +6,7 @@ mod desk;
 mod diagnosis;
 mod engine;
 mod errors;
+mod faults;
 mod robust;
 mod support;
 mod thesis;

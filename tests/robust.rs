@@ -82,3 +82,68 @@ proptest! {
         let _ = patchboard_diagnose::RecordingSet::load(dir.path());
     }
 }
+
+/// Runs `f` on a thread with a small stack, as rayon's workers and the test harness have:
+/// a loader that recursed per level of its input would overflow it.
+fn on_small_stack(f: impl FnOnce() + Send + 'static) {
+    std::thread::Builder::new().stack_size(512 << 10).spawn(f).unwrap().join().unwrap();
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 200, ..ProptestConfig::default() })]
+
+    /// Nesting of any depth, block or flow, mappings or lists: a tree or a located error.
+    #[test]
+    fn deep_yaml_never_overflows(levels in prop::collection::vec(0u8..4, 1..20_000)) {
+        let mut text = String::from("components:\n  c: {kind: constant, value: 0.5}\npens:\n  - ");
+        let mut close = String::new();
+        for (i, l) in levels.iter().enumerate() {
+            match l {
+                0 => text.push_str("- "),
+                1 => { text.push('['); close.insert(0, ']'); }
+                2 => { text.push_str("{k: "); close.insert(0, '}'); }
+                _ => text.push_str(&format!("\n{}k{i}: ", " ".repeat(4 + i % 60))),
+            }
+        }
+        text.push('x');
+        text.push_str(&close);
+        on_small_stack(move || {
+            if let Err(d) = Patch::parse(&text, std::path::Path::new("deep.yaml")) {
+                assert!(!d.is_empty() && d.0.iter().all(|d| d.location.line >= 1));
+            }
+        });
+    }
+
+    /// Any arrangement of parentheses, signs, powers, calls and terms: a value or a located
+    /// syntax error, never a stack overflow, whatever the length.
+    #[test]
+    fn deep_expressions_never_overflow(parts in prop::collection::vec(0u8..6, 0..60_000), leaf in "[0-9]{1,3}|x") {
+        let mut text = String::new();
+        let mut close = String::new();
+        for p in &parts {
+            match p {
+                0 => { text.push('('); close.push(')'); }
+                1 => text.push('-'),
+                2 => { text.push_str("sqrt("); close.push(')'); }
+                3 => text.push_str("2^"),
+                4 => text.push_str("1+"),
+                _ => text.push_str("3*"),
+            }
+        }
+        text.push_str(&leaf);
+        text.push_str(&close);
+        on_small_stack(move || {
+            if let Ok(e) = patchboard_patch::expr::Expr::parse(&text) {
+                let _ = e.eval(&|_| Some(2.0));
+            }
+        });
+    }
+
+    /// A key written twice in any mapping of a patch is always an error, never a silent pick.
+    #[test]
+    fn a_key_twice_is_never_accepted(key in "(kind|input|setting|value|ic|inputs)", a in "(0\\.5|0\\.25|ref)", b in "(0\\.1|0\\.75|ref)") {
+        let text = format!("components:\n  ref: {{kind: constant, value: 1}}\n  p: {{kind: pot, input: ref, setting: 0.5, {key}: {a}, {key}: {b}}}\n");
+        let e = Patch::parse(&text, &patches().join("twice.yaml")).unwrap_err();
+        prop_assert!(e.to_string().contains(&format!("the key `{key}` is given twice")), "{}", e);
+    }
+}

@@ -86,29 +86,30 @@ pub enum RunError {
 impl RunConfig {
     pub fn validate(&self) -> Result<(), RunError> {
         let bad = |m: String| Err(RunError::Config(m));
+        let n = crate::recorder::shortest; // 1e-300, not three hundred zeros
         if !(self.t_end > 0.0 && self.t_end.is_finite()) {
-            return bad(format!("t_end must be a positive time, not {}", self.t_end));
+            return bad(format!("t_end must be a positive time, not {}", n(self.t_end)));
         }
         if !(self.dt > 0.0 && self.dt <= self.t_end) {
-            return bad(format!("dt must be in (0, t_end], not {}", self.dt));
+            return bad(format!("dt must be in (0, t_end], not {}", n(self.dt)));
         }
         if !(self.sample > 0.0 && self.sample <= self.t_end) {
-            return bad(format!("the sample interval must be in (0, t_end], not {}", self.sample));
+            return bad(format!("the sample interval must be in (0, t_end], not {}", n(self.sample)));
         }
         if self.t_end / self.sample > 1e7 {
             return bad(format!(
                 "{:.3e} samples of {} s over {} s are too many (at most 10,000,000): raise --sample",
                 self.t_end / self.sample,
-                self.sample,
+                n(self.sample),
                 self.t_end
             ));
         }
         if self.method == Method::Rk4 && self.t_end / self.dt > self.max_steps as f64 {
             return bad(format!(
                 "dt = {} s would take {:.3e} steps over {} s, more than the limit of {}: raise --dt",
-                self.dt,
+                n(self.dt),
                 self.t_end / self.dt,
-                self.t_end,
+                n(self.t_end),
                 self.max_steps
             ));
         }
@@ -132,9 +133,11 @@ impl RunConfig {
             let landings = self.t_end / q;
             if landings > self.max_steps as f64 {
                 return Err(RunError::Config(format!(
-                    "a sample-hold's period of {q} s lands {landings:.3e} steps over t_end = {} s, more than the \
+                    "a sample-hold's period of {} s lands {landings:.3e} steps over t_end = {} s, more than the \
                      limit of {} steps: lengthen the `period`, or shorten t_end",
-                    self.t_end, self.max_steps
+                    crate::recorder::shortest(q),
+                    self.t_end,
+                    self.max_steps
                 )));
             }
         }
