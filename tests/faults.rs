@@ -110,6 +110,25 @@ fn inputs_that_are_no_regular_files_are_refused_at_once() {
 }
 
 #[test]
+fn pot_tables_are_read_as_strictly_as_patches() {
+    let dir = tempfile::tempdir().unwrap();
+    for (name, text, says) in [
+        (
+            "twice.yaml",
+            "pots:\n  w1: {published: 0.3}\n  w1: {published: 0.4}\n".to_string(),
+            "twice.yaml:3:3: the key `w1`",
+        ),
+        ("deep.yaml", format!("pots: {}\n", "[".repeat(100_000)), "nests more than 64 levels deep"),
+        ("docs.yaml", "pots: {}\n---\npots: {}\n".to_string(), "a second YAML document"),
+    ] {
+        let p = dir.path().join(name);
+        std::fs::write(&p, text).unwrap();
+        let stderr = fails(&["pots", OSC, "--table", s(&p)], 2);
+        assert!(stderr.contains(says), "{name}: {stderr}");
+    }
+}
+
+#[test]
 fn empty_or_nul_filled_patches_are_refused() {
     let dir = tempfile::tempdir().unwrap();
     for (name, bytes, says) in [

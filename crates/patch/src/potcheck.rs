@@ -6,7 +6,7 @@
 //! published setting all agree within the tolerance; otherwise the row says by how much and
 //! why that is likely.
 
-use crate::diag::{Diagnostic, Location};
+use crate::diag::{Diagnostic, Diagnostics, Location};
 use crate::expr::Expr;
 use crate::patch::Patch;
 use serde::{Deserialize, Serialize};
@@ -55,15 +55,21 @@ pub struct Communicated {
 }
 
 impl PotTable {
-    pub fn load(path: &Path) -> Result<PotTable, Diagnostic> {
+    pub fn load(path: &Path) -> Result<PotTable, Diagnostics> {
         let text = crate::input::read_text(path, "the pot table", crate::input::TEXT_LIMIT)?;
+        // The located reader first: a key given twice, a second document or too deep a nesting
+        // is refused as in every file (serde would keep one key, and libyaml crawls through
+        // deep brackets), then serde reads the entries.
+        crate::yaml::parse(&text, &std::sync::Arc::new(path.to_path_buf()))?;
         serde_yaml::from_str(&text).map_err(|e| {
             let (line, column) = e.location().map(|l| (l.line(), l.column())).unwrap_or((1, 1));
-            Diagnostic::new(
-                Location { file: std::sync::Arc::new(path.to_path_buf()), line, column },
-                format!("bad pot table: {e}"),
+            Diagnostics::from(
+                Diagnostic::new(
+                    Location { file: std::sync::Arc::new(path.to_path_buf()), line, column },
+                    format!("bad pot table: {e}"),
+                )
+                .help("each entry reads `potN: {expression: …, published: 0.1234, role: …}`"),
             )
-            .help("each entry reads `potN: {expression: …, published: 0.1234, role: …}`")
         })
     }
 }
