@@ -343,3 +343,20 @@ fn files(dir: &Path) -> Vec<(String, Vec<u8>)> {
     v.sort();
     v
 }
+
+#[test]
+fn an_out_directory_through_a_symlink_is_written_where_it_points() {
+    let dir = tempfile::tempdir().unwrap();
+    let runs = dir.path().join("runs.yaml");
+    std::fs::write(&runs, "channels: [x]\nruns:\n  - {name: a, duration: 1}\n  - {name: b, duration: 1}\n").unwrap();
+    let (real, link) = (dir.path().join("real"), dir.path().join("link"));
+    std::fs::create_dir(&real).unwrap();
+    std::os::unix::fs::symlink("real", &link).unwrap();
+    let out = run(&["synth", "--patch", OSC, "--runs", s(&runs), "--out", s(&link)]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(std::fs::symlink_metadata(&link).unwrap().file_type().is_symlink(), "the link is still a link");
+    assert_eq!(files(&real).len(), 3, "a.csv, b.csv and the manifest, where the link points");
+    let set = patchboard_diagnose::RecordingSet::load(&link).unwrap_or_else(|d| panic!("{d}"));
+    let patch = set.manifest.patch.expect("the set names its patch");
+    assert_eq!(patch.canonicalize().unwrap(), root().join(OSC).canonicalize().unwrap());
+}

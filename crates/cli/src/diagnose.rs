@@ -223,8 +223,14 @@ pub fn synth(a: &SynthArgs) -> anyhow::Result<u8> {
         Err(e) => return Err(e.into()),
     };
     // The set names its patch, relative to where it stands, so that `diagnose --data` finds it.
-    let parent = a.out.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
-    let out_abs = parent.canonicalize()?.join(a.out.file_name().unwrap_or_default());
+    // Where the set really stands (an --out symlink is written where it points).
+    let out_abs = match a.out.canonicalize() {
+        Ok(p) => p,
+        Err(_) => {
+            let parent = a.out.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
+            parent.canonicalize()?.join(a.out.file_name().unwrap_or_default())
+        }
+    };
     let rel = relative_to(&out_abs, &a.patch.canonicalize()?);
     outdir::write(&a.out, &set.files(Some(&rel)))?;
     outln!(

@@ -4,7 +4,9 @@
 //! `renameat2(RENAME_EXCHANGE)`; elsewhere two renames.
 //!
 //! A directory is only ever replaced when it holds nothing but what the command writes, so a
-//! wrong `--out` cannot take a user's files with it; that is checked before any work starts.
+//! wrong `--out` cannot take a user's files with it; that is checked, and the temporary
+//! directory tried, before any work starts. An `--out` that is a symlink is written where it
+//! points, and stays a link.
 
 use anyhow::{bail, Context};
 use std::path::{Path, PathBuf};
@@ -12,6 +14,7 @@ use std::path::{Path, PathBuf};
 /// Whether `dir` may be written: it does not exist (and its parent can hold it), or it is a
 /// directory of files `owned` recognises. Call before the work, so a bad `--out` fails fast.
 pub fn check(dir: &Path, owned: &dyn Fn(&str) -> bool, what: &str) -> anyhow::Result<()> {
+    let dir = &resolved(dir)?;
     match std::fs::metadata(dir) {
         Ok(m) if !m.is_dir() => bail!("{} is not a directory: name a directory for {what}", dir.display()),
         Ok(_) => {
@@ -28,18 +31,37 @@ pub fn check(dir: &Path, owned: &dyn Fn(&str) -> bool, what: &str) -> anyhow::Re
                     strangers.iter().take(5).cloned().collect::<Vec<_>>().join(", ")
                 );
             }
-            Ok(())
         }
         Err(_) => {
             let parent = parent(dir);
             std::fs::create_dir_all(&parent).with_context(|| format!("cannot create {}", parent.display()))?;
-            Ok(())
         }
+    }
+    let tmp = temporary(dir);
+    std::fs::create_dir(&tmp)
+        .and_then(|()| std::fs::remove_dir(&tmp))
+        .with_context(|| format!("cannot write {} beside {}", tmp.display(), dir.display()))
+}
+
+/// Where `dir` is: the end of its symlinks when it is one, and named (`.` is the directory
+/// it stands for).
+fn resolved(dir: &Path) -> anyhow::Result<PathBuf> {
+    match std::fs::symlink_metadata(dir) {
+        Ok(m) if m.file_type().is_symlink() || dir.file_name().is_none() => {
+            dir.canonicalize().with_context(|| format!("{} leads nowhere", dir.display()))
+        }
+        _ => Ok(dir.to_path_buf()),
     }
 }
 
 fn parent(dir: &Path) -> PathBuf {
     dir.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new(".")).to_path_buf()
+}
+
+/// `.NAME.tmp-PID` beside `dir`.
+fn temporary(dir: &Path) -> PathBuf {
+    let name = dir.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_else(|| "out".into());
+    parent(dir).join(format!(".{name}.tmp-{}", std::process::id()))
 }
 
 /// Writes `files` (name, bytes) as the whole content of `dir`.
@@ -53,10 +75,9 @@ pub fn write(dir: &Path, files: &[(String, Vec<u8>)]) -> anyhow::Result<()> {
             );
         }
     }
-    let name = dir.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_else(|| "out".into());
-    let base = parent(dir);
-    crate::output::clean_stale(&base);
-    let tmp = base.join(format!(".{name}.tmp-{}", std::process::id()));
+    let dir = &resolved(dir)?;
+    crate::output::clean_stale(&parent(dir));
+    let tmp = temporary(dir);
     let result = (|| -> std::io::Result<()> {
         std::fs::create_dir_all(&tmp)?;
         for (f, bytes) in files {

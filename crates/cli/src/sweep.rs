@@ -240,8 +240,11 @@ pub fn sweep(a: &SweepArgs) -> anyhow::Result<u8> {
         }
     }
     let started = std::time::Instant::now();
-    if let Err(e) = cfg.validate_for(machine.program()) {
-        errln!("error: {e}");
+    // Each member's own program: a varied name may set a sample-hold's period.
+    if let Some((m, e)) =
+        machines.iter().zip(&members).find_map(|(m, v)| cfg.validate_for(m.program()).err().map(|e| (v, e)))
+    {
+        errln!("error: --vary {}: {e}", label(&varies, m));
         return Err(Exit(2).into());
     }
     let runs = run_all(machines, &cfg, a.jobs)?;
