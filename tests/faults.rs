@@ -103,10 +103,24 @@ fn inputs_that_are_no_regular_files_are_refused_at_once() {
         (vec!["check", s(&osc), "--mod", s(dir.path())], "the mod is a directory"),
         (vec!["pots", s(&osc), "--table", "/dev/zero"], "the pot table is not a regular file"),
         (vec!["pots", s(&osc), "--table", s(&fifo)], "the pot table is not a regular file"),
+        (
+            vec!["diagnose", "--data", s(&set(dir.path(), "zero", "/dev/zero")), "--patch", s(&osc)],
+            "the recording is not",
+        ),
+        (vec!["diagnose", "--data", s(&set(dir.path(), "fifo", s(&fifo))), "--patch", s(&osc)], "the recording is not"),
+        (vec!["diagnose", "--data", s(&fifo), "--patch", s(&osc)], "recordings.yaml"),
     ] {
         let stderr = fails(&args, 2);
         assert!(stderr.contains(says), "{args:?}: {stderr}");
     }
+}
+
+/// A recording set in `dir/name` whose one run's `file:` is `file`.
+fn set(dir: &Path, name: &str, file: &str) -> std::path::PathBuf {
+    let d = dir.join(name);
+    std::fs::create_dir(&d).unwrap();
+    std::fs::write(d.join("recordings.yaml"), format!("runs:\n  - {{name: a, file: \"{file}\"}}\n")).unwrap();
+    d
 }
 
 #[test]
