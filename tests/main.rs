@@ -9,4 +9,5 @@ mod errors;
 mod faults;
 mod robust;
 mod support;
+mod textbook;
 mod thesis;

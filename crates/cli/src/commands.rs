@@ -202,7 +202,26 @@ fn run(a: &RunArgs) -> anyhow::Result<u8> {
     let machine = build_machine(&patch, &a.patch)?;
     let scaling = a.scaling || a.scaling_json.is_some();
     let cfg = RunConfig { peaks: scaling, ..run_config(&patch, &a.run)? };
-    let result = run_machine(&machine, &cfg)?;
+    let rep = a.rep_op().map_err(|e| {
+        errln!("error: {e}");
+        Exit(2)
+    })?;
+    let result = match rep {
+        Some(rep) => {
+            if let Err(e) = cfg.validate_for(machine.program()) {
+                errln!("error: {e}");
+                return Err(Exit(2).into());
+            }
+            machine.rep_op(&cfg, &rep).map_err(|e| {
+                match e {
+                    patchboard_engine::RepOpError::Setting(..) => errln!("{e}"),
+                    _ => errln!("error: {e}"),
+                }
+                Exit(if matches!(e, patchboard_engine::RepOpError::Run(..)) { 1 } else { 2 })
+            })?
+        }
+        None => run_machine(&machine, &cfg)?,
+    };
     summary(&patch, &machine, &cfg, &result);
     if scaling {
         let report = scaling::report(&machine, &result, &describe(&patch));
@@ -228,7 +247,13 @@ fn run(a: &RunArgs) -> anyhow::Result<u8> {
         }
         outln!("wrote {}", path.display());
     }
-    Ok(if result.halted && !result.overloads.is_empty() && a.run.halt_on_overload { 3 } else { 0 })
+    Ok(if result.diverged.is_some() {
+        1
+    } else if result.halted && !result.overloads.is_empty() && a.run.halt_on_overload {
+        3
+    } else {
+        0
+    })
 }
 
 /// `patchboard draw`: the schematic of the patch, against the patch without its `--mod`s.
@@ -267,7 +292,7 @@ fn draw(a: &DrawArgs) -> anyhow::Result<u8> {
 fn summary(patch: &Patch, machine: &Machine, cfg: &RunConfig, r: &Run) {
     outln!("{}", describe(patch));
     outln!(
-        "  {} components, {} integrators; {} of problem time by {} ({}), {} steps{}",
+        "  {} components, {} integrators; {} of problem time by {} ({}), {} steps{}, {} mode changes located",
         machine.component_count(),
         machine.program().state_count(),
         format_args!("{:.3} s", r.simulated),
@@ -278,10 +303,19 @@ fn summary(patch: &Patch, machine: &Machine, cfg: &RunConfig, r: &Run) {
         },
         r.steps,
         match cfg.method {
-            Method::Dopri => format!(", {} rejected, {} mode changes located", r.rejected, r.events.len()),
+            Method::Dopri => format!(" ({} rejected)", r.rejected),
             Method::Rk4 => String::new(),
-        }
+        },
+        r.events.len()
     );
+    if r.steps > 0 {
+        outln!("  steps taken: {:.3e} s … {:.3e} s", r.h_min, r.h_max);
+    }
+    if let Some((t, n)) = r.chattered {
+        outln!(
+            "  chattered from t = {t:.4} s: {n} step(s) finished without locating their mode changes (more than 64 in one step)"
+        );
+    }
     let rec = &r.recording;
     for i in 0..rec.pens.len() {
         let p = &rec.pens[i];
@@ -290,11 +324,14 @@ fn summary(patch: &Patch, machine: &Machine, cfg: &RunConfig, r: &Run) {
         outln!(
             "  pen {:<10} {:>12.4} … {:<12.4} {:<8} final {:.4}",
             p.id,
-            lo,
-            hi,
+            lo + 0.0, // never `-0.0000`
+            hi + 0.0,
             p.unit,
-            v.last().copied().unwrap_or(f64::NAN)
+            v.last().copied().unwrap_or(f64::NAN) + 0.0
         );
+    }
+    if !rec.pens.is_empty() && rec.traces.iter().all(|t| t.iter().all(|&x| x == 0.0)) {
+        outln!("  every pen stays at 0: is an IC or an input missing?");
     }
     if r.overloads.is_empty() {
         outln!("  overloads: none");
@@ -306,12 +343,13 @@ fn summary(patch: &Patch, machine: &Machine, cfg: &RunConfig, r: &Run) {
             outln!("  … and {} more amplifiers overloaded", r.overloads.len() - 8);
         }
     }
-    if r.halted {
-        if r.overloads.is_empty() || !cfg.halt_on_overload {
-            outln!("  halted at t = {:.4} s: the solution diverged", r.simulated);
-        } else {
-            outln!("  halted at t = {:.4} s on overload", r.simulated);
-        }
+    if let Some(d) = &r.diverged {
+        outln!(
+            "  diverged at t = {:.4} s: {} reached {:e} machine units (the solution left every sane range)",
+            d.t, d.component, d.value
+        );
+    } else if r.halted {
+        outln!("  halted at t = {:.4} s on overload", r.simulated);
     }
 }
 
@@ -333,15 +371,21 @@ fn pots(a: &PotsArgs) -> anyhow::Result<u8> {
         let f = |v: Option<f64>| v.map_or("—".to_string(), |v| format!("{v:.4}"));
         outln!("{}: pot settings against their expressions (Table I) and the published table", describe(&patch));
         outln!("tolerance ±{tol} (agreement of setting, computed and published values)\n");
-        outln!("{:<7} {:<58} {:>9} {:>9} {:>9}  status", "pot", "expression", "computed", "setting", "published");
+        outln!(
+            "{:<7} {:<58} {:>9} {:>9} {:>9}  {:<9} status",
+            "pot", "expression", "computed", "setting", "published", "from"
+        );
         for r in &rows {
+            // The published number's place, shortened for the column; the JSON has it whole.
+            let from = r.source.as_deref().map_or("—", |s| s.split(" (").next().unwrap_or(s));
             outln!(
-                "{:<7} {:<58} {:>9} {:>9} {:>9}  {}",
+                "{:<7} {:<58} {:>9} {:>9} {:>9}  {:<9} {}",
                 r.pot,
                 r.expression.as_deref().unwrap_or("—"),
                 f(r.computed),
                 f(r.setting),
                 f(r.published),
+                from,
                 match r.difference {
                     Some(d) => format!("off by {d:+.4}"),
                     None => r.status.clone(),

@@ -6,7 +6,7 @@
 //! sample-hold instants and the end.
 
 use crate::config::RunError;
-use crate::run::{Landings, Sim};
+use crate::run::{Landings, Sim, INSIDE};
 use crate::solver::{dopri_dense, dopri_step};
 
 /// Returns the time reached (machine time) and whether the run halted.
@@ -15,7 +15,9 @@ pub(crate) fn run(sim: &mut Sim) -> Result<(f64, bool), RunError> {
     let beta = sim.beta();
     let t_end = sim.t_end();
     let tol = 1e-12 * t_end.max(1.0);
-    let h_max = cfg.max_step.unwrap_or(cfg.t_end / 10.0) * beta;
+    // No step reaches past a delay's history.
+    let tau = sim.m.shortest_delay().map_or(f64::INFINITY, |(tau, _)| tau);
+    let h_max = cfg.max_step.unwrap_or(cfg.t_end / 10.0).min(tau) * beta;
     let mut landings = Landings::new(p, cfg);
     let mut landing = landings.next(0.0);
     let mut t = 0.0;
@@ -23,12 +25,14 @@ pub(crate) fn run(sim: &mut Sim) -> Result<(f64, bool), RunError> {
     let n = p.state_count();
     let (mut x0, mut xe, mut dxe) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
     let mut ve = vec![0.0; p.signal_count()];
+    let mut inside = vec![vec![0.0; if sim.has_delays() { n } else { 0 }]; INSIDE.len()];
     let mut live = p.blank_modes();
     let check_modes = p.mode_count() > 0;
     while t < t_end - tol {
         let lands = t + h >= landing - tol;
         let step = if lands { landing - t } else { h };
         x0.copy_from_slice(&sim.x);
+        sim.prepare(t, step);
         let err = dopri_step(p, t, step, &x0, &mut sim.w, &sim.modes, &sim.held, cfg.rtol, cfg.atol);
         if err.is_nan() || err > 1.0 {
             sim.rejected += 1;
@@ -67,6 +71,12 @@ pub(crate) fn run(sim: &mut Sim) -> Result<(f64, bool), RunError> {
         let w = &sim.w;
         sim.tape
             .segment(p, &sim.modes, &sim.held, beta, t, t_new, &|th, out| dopri_dense(step, th * span, &x0, w, out));
+        if sim.has_delays() {
+            for (x, th) in inside.iter_mut().zip(INSIDE) {
+                dopri_dense(step, th * span, &x0, &sim.w, x);
+            }
+            sim.remember_inside(t, t_new, &inside);
+        }
         if event {
             dopri_dense(step, theta, &x0, &sim.w, &mut xe);
             sim.x.copy_from_slice(&xe);
