@@ -4,7 +4,9 @@
 //! `renameat2(RENAME_EXCHANGE)`; elsewhere two renames.
 //!
 //! A directory is only ever replaced when it holds nothing but what the command writes, so a
-//! wrong `--out` cannot take a user's files with it; that is checked before any work starts.
+//! wrong `--out` cannot take a user's files with it; that is checked, and the temporary
+//! directory tried, before any work starts. An `--out` that is a symlink is written where it
+//! points, and stays a link.
 
 use anyhow::{bail, Context};
 use std::path::{Path, PathBuf};
@@ -12,6 +14,7 @@ use std::path::{Path, PathBuf};
 /// Whether `dir` may be written: it does not exist (and its parent can hold it), or it is a
 /// directory of files `owned` recognises. Call before the work, so a bad `--out` fails fast.
 pub fn check(dir: &Path, owned: &dyn Fn(&str) -> bool, what: &str) -> anyhow::Result<()> {
+    let dir = &resolved(dir)?;
     match std::fs::metadata(dir) {
         Ok(m) if !m.is_dir() => bail!("{} is not a directory: name a directory for {what}", dir.display()),
         Ok(_) => {
@@ -28,13 +31,26 @@ pub fn check(dir: &Path, owned: &dyn Fn(&str) -> bool, what: &str) -> anyhow::Re
                     strangers.iter().take(5).cloned().collect::<Vec<_>>().join(", ")
                 );
             }
-            Ok(())
         }
         Err(_) => {
             let parent = parent(dir);
             std::fs::create_dir_all(&parent).with_context(|| format!("cannot create {}", parent.display()))?;
-            Ok(())
         }
+    }
+    let tmp = temporary(dir);
+    std::fs::create_dir(&tmp)
+        .and_then(|()| std::fs::remove_dir(&tmp))
+        .with_context(|| format!("cannot write {} beside {}", tmp.display(), dir.display()))
+}
+
+/// Where `dir` is: the end of its symlinks when it is one, and named (`.` is the directory
+/// it stands for).
+fn resolved(dir: &Path) -> anyhow::Result<PathBuf> {
+    match std::fs::symlink_metadata(dir) {
+        Ok(m) if m.file_type().is_symlink() || dir.file_name().is_none() => {
+            dir.canonicalize().with_context(|| format!("{} leads nowhere", dir.display()))
+        }
+        _ => Ok(dir.to_path_buf()),
     }
 }
 
@@ -42,12 +58,26 @@ fn parent(dir: &Path) -> PathBuf {
     dir.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new(".")).to_path_buf()
 }
 
+/// `.NAME.tmp-PID` beside `dir`.
+fn temporary(dir: &Path) -> PathBuf {
+    let name = dir.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_else(|| "out".into());
+    parent(dir).join(format!(".{name}.tmp-{}", std::process::id()))
+}
+
 /// Writes `files` (name, bytes) as the whole content of `dir`.
 pub fn write(dir: &Path, files: &[(String, Vec<u8>)]) -> anyhow::Result<()> {
-    let name = dir.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_else(|| "out".into());
-    let base = parent(dir);
-    clean_stale(&base, &name);
-    let tmp = base.join(format!(".{name}.tmp-{}", std::process::id()));
+    for (i, (f, _)) in files.iter().enumerate() {
+        let plain = !f.is_empty() && !f.starts_with('.') && !f.contains(['/', '\\']);
+        if !plain || files[..i].iter().any(|(g, _)| g == f) {
+            bail!(
+                "cannot write {}: `{f}` is no file name of its own (empty, hidden, a path, or given twice)",
+                dir.display()
+            );
+        }
+    }
+    let dir = &resolved(dir)?;
+    crate::output::clean_stale(&parent(dir));
+    let tmp = temporary(dir);
     let result = (|| -> std::io::Result<()> {
         std::fs::create_dir_all(&tmp)?;
         for (f, bytes) in files {
@@ -100,32 +130,4 @@ fn swap_in(tmp: &Path, dir: &Path) -> std::io::Result<()> {
     std::fs::rename(dir, &old)?;
     std::fs::rename(tmp, dir)?;
     std::fs::remove_dir_all(old)
-}
-
-/// Removes temporaries of `name` in `base` left by a process that no longer runs.
-fn clean_stale(base: &Path, name: &str) {
-    let Ok(entries) = std::fs::read_dir(base) else { return };
-    for e in entries.filter_map(|e| e.ok()) {
-        let f = e.file_name().to_string_lossy().into_owned();
-        let Some(rest) = f.strip_prefix(&format!(".{name}.")) else { continue };
-        let pid = rest.strip_prefix("tmp-").or_else(|| rest.strip_prefix("old-")).and_then(|p| p.parse::<u32>().ok());
-        if let Some(pid) = pid {
-            if pid != std::process::id() && !alive(pid) {
-                let _ = std::fs::remove_dir_all(e.path());
-            }
-        }
-    }
-}
-
-#[cfg(unix)]
-fn alive(pid: u32) -> bool {
-    // SAFETY: signal 0 only asks whether the process exists.
-    unsafe {
-        libc::kill(pid as libc::pid_t, 0) == 0 || std::io::Error::last_os_error().raw_os_error() == Some(libc::EPERM)
-    }
-}
-
-#[cfg(not(unix))]
-fn alive(_: u32) -> bool {
-    true
 }

@@ -79,36 +79,37 @@ pub enum RunError {
     Config(String),
     #[error("the adaptive step fell below {h:e} s at t = {t:.6} s: the patch is stiff or chatters there")]
     StepTooSmall { t: f64, h: f64 },
-    #[error("the run took more than {steps} steps by t = {t:.6} s: raise --max-steps, or --dt (rk4), or the tolerances (dopri)")]
+    #[error("the run took more than {steps} steps by t = {t:.6} s: raise --dt (rk4) or the tolerances (dopri), or shorten t_end")]
     TooManySteps { t: f64, steps: usize },
 }
 
 impl RunConfig {
     pub fn validate(&self) -> Result<(), RunError> {
         let bad = |m: String| Err(RunError::Config(m));
+        let n = crate::recorder::shortest; // 1e-300, not three hundred zeros
         if !(self.t_end > 0.0 && self.t_end.is_finite()) {
-            return bad(format!("t_end must be a positive time, not {}", self.t_end));
+            return bad(format!("t_end must be a positive time, not {}", n(self.t_end)));
         }
         if !(self.dt > 0.0 && self.dt <= self.t_end) {
-            return bad(format!("dt must be in (0, t_end], not {}", self.dt));
+            return bad(format!("dt must be in (0, t_end], not {}", n(self.dt)));
         }
         if !(self.sample > 0.0 && self.sample <= self.t_end) {
-            return bad(format!("the sample interval must be in (0, t_end], not {}", self.sample));
+            return bad(format!("the sample interval must be in (0, t_end], not {}", n(self.sample)));
         }
         if self.t_end / self.sample > 1e7 {
             return bad(format!(
                 "{:.3e} samples of {} s over {} s are too many (at most 10,000,000): raise --sample",
                 self.t_end / self.sample,
-                self.sample,
+                n(self.sample),
                 self.t_end
             ));
         }
         if self.method == Method::Rk4 && self.t_end / self.dt > self.max_steps as f64 {
             return bad(format!(
-                "dt = {} s would take {:.3e} steps over {} s, more than the limit of {} (--max-steps): raise --dt",
-                self.dt,
+                "dt = {} s would take {:.3e} steps over {} s, more than the limit of {}: raise --dt",
+                n(self.dt),
                 self.t_end / self.dt,
-                self.t_end,
+                n(self.t_end),
                 self.max_steps
             ));
         }
@@ -119,6 +120,26 @@ impl RunConfig {
         }
         if !(self.rtol > 0.0 && self.atol > 0.0 && self.rtol.is_finite() && self.atol.is_finite()) {
             return bad("the tolerances must be positive".into());
+        }
+        Ok(())
+    }
+
+    /// [`validate`](Self::validate), and what the settings mean for this program: every
+    /// sample-hold instant is a step's end, so a period that gives more instants over the run
+    /// than the step budget is refused before the run, not after millions of steps.
+    pub fn validate_for(&self, program: &crate::Program) -> Result<(), RunError> {
+        self.validate()?;
+        for q in program.sample_periods() {
+            let landings = self.t_end / q;
+            if landings > self.max_steps as f64 {
+                return Err(RunError::Config(format!(
+                    "a sample-hold's period of {} s lands {landings:.3e} steps over t_end = {} s, more than the \
+                     limit of {} steps: lengthen the `period`, or shorten t_end",
+                    crate::recorder::shortest(q),
+                    self.t_end,
+                    self.max_steps
+                )));
+            }
         }
         Ok(())
     }

@@ -7,7 +7,7 @@
 //! why that is likely. Every published number says where it was published (`source`: the
 //! table itself, a footnote, the text), and the messages name that place.
 
-use crate::diag::{Diagnostic, Location};
+use crate::diag::{Diagnostic, Diagnostics, Location};
 use crate::expr::Expr;
 use crate::patch::Patch;
 use serde::{Deserialize, Serialize};
@@ -62,16 +62,21 @@ pub struct Communicated {
 }
 
 impl PotTable {
-    pub fn load(path: &Path) -> Result<PotTable, Diagnostic> {
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| Diagnostic::new(Location::file_start(path), format!("cannot read the pot table: {e}")))?;
+    pub fn load(path: &Path) -> Result<PotTable, Diagnostics> {
+        let text = crate::input::read_text(path, "the pot table", crate::input::TEXT_LIMIT)?;
+        // The located reader first: a key given twice, a second document or too deep a nesting
+        // is refused as in every file (serde would keep one key, and libyaml crawls through
+        // deep brackets), then serde reads the entries.
+        crate::yaml::parse(&text, &std::sync::Arc::new(path.to_path_buf()))?;
         serde_yaml::from_str(&text).map_err(|e| {
             let (line, column) = e.location().map(|l| (l.line(), l.column())).unwrap_or((1, 1));
-            Diagnostic::new(
-                Location { file: std::sync::Arc::new(path.to_path_buf()), line, column },
-                format!("bad pot table: {e}"),
+            Diagnostics::from(
+                Diagnostic::new(
+                    Location { file: std::sync::Arc::new(path.to_path_buf()), line, column },
+                    format!("bad pot table: {e}"),
+                )
+                .help("each entry reads `potN: {expression: …, published: 0.1234, source: …, role: …}`"),
             )
-            .help("each entry reads `potN: {expression: …, published: 0.1234, source: …, role: …}`")
         })
     }
 }
