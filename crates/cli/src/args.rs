@@ -321,8 +321,8 @@ pub struct DiagnoseArgs {
     /// best explanation supports (auto).
     #[arg(long, value_enum, default_value_t = OffsetsArg::Auto)]
     pub offsets: OffsetsArg,
-    /// A slow linear drift per run and channel: allowed, refused, or whichever the best
-    /// explanation supports (auto).
+    /// A slow linear drift per run: on every channel, on none, or on the channels where what
+    /// the best explanation leaves trends enough to pay for it by BIC (auto).
     #[arg(long, value_enum, default_value_t = DriftArg::Auto)]
     pub drift: DriftArg,
     /// How many of the pots the screen finds most suspect are fitted (0: no pot screen).

@@ -3,7 +3,7 @@
 //! When two hypotheses explain the recordings equally well, candidate experiments are made
 //! from the recorded runs by changing one run input at a time: a numeric input across its
 //! declared range (or to 0, half and double when none is declared), a command scaled in size
-//! (×½, ×2) or held twice as long. Each is simulated under both explanations at their fitted
+//! (×½, ×2) or recorded for twice its duration. Each is simulated under both explanations at their fitted
 //! values; the one whose predictions differ most against the recorded noise wins. Its
 //! separation is √Σ((a − b)/σ)² over the samples a recording at the run's rate would take, per
 //! channel offsets removed when the recordings are allowed offsets: the number of standard
@@ -93,11 +93,11 @@ fn candidates(runs: &[Measured], model: &Model) -> Vec<Candidate> {
                 _ => {}
             }
         }
-        // The whole run held twice as long.
+        // The whole run, recorded for twice its duration.
         let n = r.t.len();
         let step = (r.t_end() - r.t[0]) / (n.max(2) - 1) as f64;
         let longer: Vec<f64> = r.t.iter().copied().chain((1..=n).map(|k| r.t_end() + k as f64 * step)).collect();
-        out.push(Candidate { run: i, inputs: given.clone(), change: "held twice as long".into(), instants: longer });
+        out.push(Candidate { run: i, inputs: given.clone(), change: "twice the duration".into(), instants: longer });
     }
     out
 }

@@ -93,14 +93,21 @@ pub struct Nuisances {
 }
 
 impl Nuisances {
-    /// In words, for a report: "per-run offsets, with a drift".
+    /// In words, for a report: "offsets per run and channel, and a drift per run on the
+    /// channels where it pays".
     pub fn describe(&self) -> String {
-        let drift = match self.drift {
-            Drift::On => ", with a drift per run and channel",
-            Drift::Off => "",
-            Drift::Auto | Drift::Channels(_) => ", a drift per run on the channels where it pays",
+        let offsets = match self.offsets {
+            Offsets::Common => "one offset per channel for every run",
+            Offsets::PerRun => "offsets per run and channel",
+            Offsets::None => "no offsets",
+            Offsets::Auto => "offsets common or per run, whichever pays",
         };
-        format!("{}{drift}", self.offsets.as_str())
+        let drift = match self.drift {
+            Drift::On => ", and a drift per run and channel",
+            Drift::Off => ", and no drift",
+            Drift::Auto | Drift::Channels(_) => ", and a drift per run on the channels where it pays",
+        };
+        format!("{offsets}{drift}")
     }
 }
 

@@ -50,8 +50,26 @@ fn expression_value(patch: &Patch, pot: &str) -> Option<f64> {
     patchboard_patch::expr::Expr::parse(&src).ok()?.eval(&|n| patch.lookup(n)).ok()
 }
 
-/// One effect in words.
+/// A parameter's unit after its value: nothing for a factor (unit "1").
+fn unit_suffix(unit: &str) -> String {
+    if unit.is_empty() || unit == "1" {
+        String::new()
+    } else {
+        format!(" {unit}")
+    }
+}
+
+/// One effect in words: its id, then what `finding_body` says.
 pub fn finding_text(f: &Finding, patch: &Patch) -> String {
+    match &f.hypothesis.effect {
+        Effect::Pots(_) => finding_body(f, patch),
+        _ => format!("{} — {}", f.hypothesis.id, finding_body(f, patch)),
+    }
+}
+
+/// One effect in words, without its id: the physics and the fitted values, or for pots the
+/// settings against what the recordings want.
+pub fn finding_body(f: &Finding, patch: &Patch) -> String {
     let h = &f.hypothesis;
     if let Effect::Pots(_) = &h.effect {
         let each: Vec<String> = f
@@ -86,13 +104,9 @@ pub fn finding_text(f: &Finding, patch: &Patch) -> String {
     }
     let params: Vec<String> = f
         .params()
-        .map(|(p, v, (lo, hi))| {
-            // A factor's unit is "1": not written.
-            let unit = if p.unit.is_empty() || p.unit == "1" { String::new() } else { format!(" {}", p.unit) };
-            format!("{} = {}{unit} (95 %: {} … {})", p.symbol, sig(v), sig(lo), sig(hi))
-        })
+        .map(|(p, v, (lo, hi))| format!("{} = {}{} (95 %: {} … {})", p.symbol, sig(v), unit_suffix(&p.unit), sig(lo), sig(hi)))
         .collect();
-    let mut s = format!("{} — {}: {}", h.id, h.physics, params.join(", "));
+    let mut s = format!("{}: {}", h.physics, params.join(", "));
     if !f.pots.is_empty() {
         let moved: Vec<String> = f.pots.iter().map(|(id, a, b)| format!("{id} {} → {}", sig(*a), sig(*b))).collect();
         let _ = write!(s, " (on the dials: {})", moved.join(", "));
@@ -100,7 +114,7 @@ pub fn finding_text(f: &Finding, patch: &Patch) -> String {
             let dials: Vec<&str> = f.pots.iter().map(|(id, _, _)| id.as_str()).collect();
             let _ = write!(
                 s,
-                "; on the machine that is the change {} alone would make ({} fits as well), so the recordings cannot tell it from a dial set wrong: the physics is a reason for the dial's error",
+                "; on the machine that is the change {} alone would make ({}), so the recordings cannot tell it from a dial set wrong: the physics is a reason for the dial's error",
                 if dials.len() == 1 { format!("resetting {}", dials[0]) } else { format!("resetting {}", dials.join(", ")) },
                 f.same_dials.join(", ")
             );
@@ -240,7 +254,7 @@ pub fn markdown(d: &Diagnosis, set: &RecordingSet, sentences: &[String], patch: 
     let mut s = format!("# Diagnosis of `{}`\n\n", set.dir.display());
     let _ = writeln!(
         s,
-        "{} runs; channels {}; patch `{}`. Offsets allowed: {}.\n",
+        "{} runs; channels {}; patch `{}`. The rig read with {}.\n",
         set.runs.len(),
         set.channels().join(", "),
         patch.title.as_deref().unwrap_or(&patch.name),
@@ -250,7 +264,7 @@ pub fn markdown(d: &Diagnosis, set: &RecordingSet, sentences: &[String], patch: 
     s.push_str(&verdict_text(d, patch));
     s.push_str("\n\n");
     for f in &d.causes {
-        let _ = writeln!(s, "- **{}** — {}. {}", f.hypothesis.id, f.hypothesis.title, finding_text(f, patch));
+        let _ = writeln!(s, "- **{}** — {}; {}", f.hypothesis.id, f.hypothesis.title, finding_body(f, patch));
     }
     for f in &d.minor {
         let _ = writeln!(s, "- *minor:* {} — {} (buys {:.2} σ)", f.hypothesis.id, finding_text(f, patch), f.share);
@@ -313,7 +327,7 @@ pub fn markdown(d: &Diagnosis, set: &RecordingSet, sentences: &[String], patch: 
             .params
             .iter()
             .zip(&r.fit.values)
-            .map(|(p, v)| format!("{} = {} {}", p.symbol, sig(*v), p.unit))
+            .map(|(p, v)| format!("{} = {}{}", p.symbol, sig(*v), unit_suffix(&p.unit)))
             .collect();
         let _ = writeln!(
             s,

@@ -87,8 +87,9 @@ pub struct Finding {
     pub pots: Vec<(String, f64, f64)>,
     /// For each dial it frees, the pots that act on these recordings alike (the screen's).
     pub alike: BTreeMap<String, Vec<(String, f64)>>,
-    /// Hypotheses that fit as well by moving exactly the same dials (the pots freed that this
-    /// effect scales): the same change on the machine, so no ambiguity to resolve.
+    /// Hypotheses that move exactly the same dials (the pots this effect scales, freed; or
+    /// another effect on them that fits as well): the same change on the machine, so no
+    /// ambiguity to resolve.
     pub same_dials: Vec<String>,
 }
 

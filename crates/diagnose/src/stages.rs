@@ -418,7 +418,13 @@ impl Work<'_> {
             let mut dials: Vec<&str> = first.pots.iter().map(|(id, _, _)| id.as_str()).collect();
             dials.sort_unstable();
             for r in &e.ranked {
-                if x.chosen.iter().any(|c| c.id == r.hypothesis.id) || (r.fit.bic - best).abs() >= self.opts.ambiguity {
+                // Pots freed can reach whatever those dials do, so they are the same change
+                // whatever their score (they pay for the search through the pots); another
+                // physical effect only when it fits as well.
+                let free = matches!(r.hypothesis.effect, Effect::Pots(_));
+                if x.chosen.iter().any(|c| c.id == r.hypothesis.id)
+                    || (!free && (r.fit.bic - best).abs() >= self.opts.ambiguity)
+                {
                     continue;
                 }
                 let theirs = match &r.hypothesis.effect {
@@ -541,7 +547,14 @@ impl Work<'_> {
                 {
                     fit(&m, ctx, Some(&r.fit.values), 2)?
                 } else {
-                    finish(&m, ctx, &r.fit.values, None)?
+                    // Where it was fitted, or at its neutral values if that is now worse (it is
+                    // then at best the patch as it is, as far as was looked).
+                    let at = finish(&m, ctx, &r.fit.values, None)?;
+                    if at.bic > baseline {
+                        finish(&m, ctx, &m.neutral(), None)?
+                    } else {
+                        at
+                    }
                 };
                 let holdout = holdout_linear(&f, &this.channels, ctx);
                 Ok((Ranked { delta_bic: f.bic - baseline, holdout, fit: f, hypothesis: r.hypothesis }, Some(m)))
