@@ -346,7 +346,9 @@ fn summary(patch: &Patch, machine: &Machine, cfg: &RunConfig, r: &Run) {
     if let Some(d) = &r.diverged {
         outln!(
             "  diverged at t = {:.4} s: {} reached {:e} machine units (the solution left every sane range)",
-            d.t, d.component, d.value
+            d.t,
+            d.component,
+            d.value
         );
     } else if r.halted {
         outln!("  halted at t = {:.4} s on overload", r.simulated);
@@ -373,7 +375,12 @@ fn pots(a: &PotsArgs) -> anyhow::Result<u8> {
         outln!("tolerance ±{tol} (agreement of setting, computed and published values)\n");
         outln!(
             "{:<7} {:<58} {:>9} {:>9} {:>9}  {:<9} status",
-            "pot", "expression", "computed", "setting", "published", "from"
+            "pot",
+            "expression",
+            "computed",
+            "setting",
+            "published",
+            "from"
         );
         for r in &rows {
             // The published number's place, shortened for the column; the JSON has it whole.

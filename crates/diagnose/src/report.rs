@@ -104,7 +104,9 @@ pub fn finding_body(f: &Finding, patch: &Patch) -> String {
     }
     let params: Vec<String> = f
         .params()
-        .map(|(p, v, (lo, hi))| format!("{} = {}{} (95 %: {} … {})", p.symbol, sig(v), unit_suffix(&p.unit), sig(lo), sig(hi)))
+        .map(|(p, v, (lo, hi))| {
+            format!("{} = {}{} (95 %: {} … {})", p.symbol, sig(v), unit_suffix(&p.unit), sig(lo), sig(hi))
+        })
         .collect();
     let mut s = format!("{}: {}", h.physics, params.join(", "));
     if !f.pots.is_empty() {
