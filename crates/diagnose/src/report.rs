@@ -109,6 +109,9 @@ pub fn finding_body(f: &Finding, patch: &Patch) -> String {
         })
         .collect();
     let mut s = format!("{}: {}", h.physics, params.join(", "));
+    if h.is_measurement() {
+        s.push_str(" — a measurement effect: the recording's, not the patch's");
+    }
     if !f.pots.is_empty() {
         let moved: Vec<String> = f.pots.iter().map(|(id, a, b)| format!("{id} {} → {}", sig(*a), sig(*b))).collect();
         let _ = write!(s, " (on the dials: {})", moved.join(", "));
@@ -268,9 +271,6 @@ pub fn markdown(d: &Diagnosis, set: &RecordingSet, sentences: &[String], patch: 
     for f in &d.causes {
         let _ = writeln!(s, "- **{}** — {}; {}", f.hypothesis.id, f.hypothesis.title, finding_body(f, patch));
     }
-    for f in &d.minor {
-        let _ = writeln!(s, "- *minor:* {} — {} (buys {:.2} σ)", f.hypothesis.id, finding_text(f, patch), f.share);
-    }
     s.push_str("\n## How sure\n\n");
     for f in d.effects() {
         let single = d.ranking.iter().find(|r| r.hypothesis.id == f.hypothesis.id).map_or(f64::NAN, |r| r.delta_bic);
@@ -295,6 +295,26 @@ pub fn markdown(d: &Diagnosis, set: &RecordingSet, sentences: &[String], patch: 
         let e = d.extended_holdout.get(c).copied().unwrap_or(f64::NAN);
         let n = d.noise.get(c).copied().unwrap_or(f64::NAN);
         let _ = writeln!(s, "| {c} | {} | {} | {} | {:+.0} % |", pct(n), pct(*b), pct(e), 100.0 * (e / b - 1.0));
+    }
+    s.push_str("\n## What is minor\n\n");
+    if d.minor.is_empty() {
+        s.push_str("Nothing: no effect found is small against the noise.\n");
+    } else {
+        let _ = writeln!(
+            s,
+            "Statistically clear, but each buys less than {} σ of the noise in held-out error: a small recalibration, not a cause.\n",
+            d.minor_share
+        );
+        for f in &d.minor {
+            let _ = writeln!(
+                s,
+                "- **{}** — {}; {} (buys {:.2} σ)",
+                f.hypothesis.id,
+                f.hypothesis.title,
+                finding_body(f, patch),
+                f.share
+            );
+        }
     }
     s.push_str("\n## What to record next\n\n");
     match &d.experiment {
