@@ -163,3 +163,26 @@ fn bouncing_ball_converges_at_fourth_order_by_default() {
     // RK4 with every event located and stepped to keeps its fourth order.
     assert!(orders.iter().all(|&p| p > 3.5), "{orders:?}");
 }
+
+#[test]
+fn a_track_hold_released_by_a_comparator_holds_the_value_at_the_located_instant() {
+    // x = 0.1·t (an inverting integrator of −0.1); the comparator's output turns negative when
+    // x passes 0.05037, at t = 0.5037 s, and releases the track-hold. It must hold 0.05037 —
+    // not x at the start or the end of the step that saw the flip (0.05 or 0.0504 at dt = 4 ms)
+    // — on both methods, whatever the step and the recorder interval.
+    let yaml = "components:\n  one: {kind: constant, value: -0.1}\n  x: {kind: integrator, inputs: [one]}\n  lvl: {kind: constant, value: 0.05037}\n  c: {kind: comparator, inputs: [lvl, x*-1]}\n  h: {kind: track_hold, input: x, control: c}\npens:\n  - {id: x, signal: x}\n  - {id: h, signal: h}\n";
+    let m = crate::support::machine(yaml);
+    for method in [Method::Rk4, Method::Dopri] {
+        for (dt, sample) in [(4e-3, 0.01), (1e-3, 0.05), (7e-3, 0.003)] {
+            let run = m.run(&RunConfig { t_end: 1.0, dt, sample, method, ..RunConfig::default() }).unwrap();
+            let rec = &run.recording;
+            let flip: Vec<f64> = run.events.iter().filter(|e| e.component == "c").map(|e| e.t).collect();
+            assert_eq!(flip.len(), 1, "{flip:?}");
+            assert!((flip[0] - 0.5037).abs() < 1e-9, "{method} dt {dt}: the flip at {}", flip[0]);
+            let held = rec.t.iter().zip(rec.column("h").unwrap()).filter(|(&t, _)| t > 0.51).map(|(_, h)| h);
+            for h in held {
+                assert!((h - 0.05037).abs() < 1e-10, "{method} dt {dt} sample {sample}: holds {h}");
+            }
+        }
+    }
+}
