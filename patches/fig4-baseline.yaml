@@ -12,7 +12,7 @@ description: |
 
   Machine units: θn = θ/35°, θ̇n = θ̇/(10 °/s), P = P_L/3000 psi, zn = z/0.5 in, xn = x/0.002 in,
   yn = y/17 in, torques in units of T_Fmax = 1.1661·10⁶ in-lbf (T_H in units of T_Hmax). θ̇max =
-  10 °/s is the scaling full scale of the rate, not a design rate: the gear slews at about 4.6 °/s.
+  10 °/s is the scaling full scale of the rate, not a design rate: the gear slews at about 4.5 °/s.
 source: E. E. Wessman, NPS thesis 1972, Figure 4 and Table II; ../shared/reference/steering-gear.md
 parameters: table1.yaml
 time_scale: 1

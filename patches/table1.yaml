@@ -31,7 +31,7 @@ parameters:
   y_max:         {value: 17,        unit: in,          description: "ram travel full scale"}
   z_max:         {value: 0.5,       unit: in,          description: "spool travel (stops)"}
   theta_max:     {value: 35,        unit: deg,         description: "rudder travel"}
-  theta_dot_max: {value: 10,        unit: deg/s,       description: "full scale of the rudder rate in the machine's scaling (not a design rate: the thesis states none, and the model slews at about 4.6 °/s)"}
+  theta_dot_max: {value: 10,        unit: deg/s,       description: "full scale of the rudder rate in the machine's scaling (not a design rate: the thesis states none, and the model slews at about 4.5 °/s)"}
   beta:          {value: 1,         unit: "1",         description: "time scale, machine time per problem time"}
   # Readings of the OCR that the project fixed (see the reference page, eq. 9):
   eps_rate:      {value: 0.01,      unit: deg/s,       description: "friction rate threshold ε of eq. 9: pot 24's printed .0010 times θ̇max (reading: the text's “0.2 % of the maximum angular velocity” taken of the gear's real top speed, about 5 °/s)"}

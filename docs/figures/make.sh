@@ -17,9 +17,9 @@ pb compare patches/fig4-baseline.yaml patches/fig4-as-communicated.yaml --pen th
 pb compare $out/eq7-corrected-pots.yaml $out/eq7-pots-as-sent.yaml --t-end 0.45 --sample 0.002 \
   --pen theta_dot --pen p_l --pen theta \
   --title "Eq. 7 as written (Q = −A·ẏ + K6·Ṗ_L): on the corrected pots, and on the pots as communicated" --plot $out/eq7-as-written.png
-# The hold: eq. 9's creep over 60 s, and Karnopp's stick against it (zoom.yaml only clips two extra pens).
-pb compare patches/fig4-baseline.yaml --mod $out/zoom.yaml --t-end 60 --pen theta --pen theta_dot_hold --pen y_gap --pen p_l --pen z \
-  --title "60 s after a 35° order: the stuck rudder creeps at just under ε = 0.01 °/s (eq. 9)" --plot $out/creep-60s.png
+# The hold: eq. 9's creep over 65 s, and Karnopp's stick against it (zoom.yaml only clips two extra pens).
+pb compare patches/fig4-baseline.yaml --mod $out/zoom.yaml --t-end 65 --pen theta --pen theta_dot_hold --pen y_gap --pen p_l --pen z \
+  --title "65 s after a 35° order: the stuck rudder creeps at just under ε = 0.01 °/s (eq. 9), until y passes y_max at 61 s" --plot $out/creep-65s.png
 pb compare patches/fig4-baseline.yaml $out/karnopp.yaml --mod $out/zoom.yaml --t-end 60 --pen theta --pen theta_dot_hold --pen y_gap --pen p_l \
   --title "Eq. 9 (rate frozen in the stick band) against Karnopp's stick (rate held at zero)" --plot $out/karnopp-vs-eq9.png
 # Chapter IV: the uncompensated ram and the second-order spool against the baseline.
