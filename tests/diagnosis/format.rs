@@ -18,7 +18,44 @@ fn load_error(dir: &Path) -> String {
     };
     let patch = crate::support::load(&patches().join("fig4-baseline.yaml"), &[], &[]);
     let m = patchboard_engine::Machine::build(&patch, &Default::default()).unwrap();
-    set.check(&m).map(|_| "ok".to_string()).unwrap_or_else(|d| d.to_string())
+    set.check(&m)
+        .and_then(|_| set.check_plausible(&m, 5e-4))
+        .map(|_| "ok".to_string())
+        .unwrap_or_else(|d| d.to_string())
+}
+
+#[test]
+fn recordings_no_pen_could_have_made_are_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let manifest =
+        "runs:\n  - name: a\n    file: a.csv\n    inputs: {speed_ratio: 1.0, theta0: {steps: [[0.5, 35.0]]}}\n";
+    write(d, "recordings.yaml", manifest);
+    let cases = [
+        // A time column in ms: 8,000 s of simulation.
+        (
+            (0..81).map(|k| format!("{},{}\n", k * 100, k as f64 * 0.4)).collect::<String>(),
+            "ends at t = 8000 s",
+            "is `t` in seconds?",
+        ),
+        // A sensor not connected.
+        (
+            (0..81).map(|k| format!("{},0\n", k as f64 * 0.1)).collect(),
+            "channel `theta` never changes",
+            "leave the column out",
+        ),
+        // A value no pen of ±35° reads.
+        (
+            (0..81).map(|k| format!("{},{}\n", k as f64 * 0.1, if k == 40 { 1e20 } else { k as f64 * 0.4 })).collect(),
+            "a.csv:42:1: `theta` reads 1e20, more than a thousand times its pen's full scale (35)",
+            "units",
+        ),
+    ];
+    for (rows, what, help) in cases {
+        write(d, "a.csv", &format!("t,theta\n{rows}"));
+        let e = load_error(d);
+        assert!(e.contains(what) && e.contains(help), "{what}: {e}");
+    }
 }
 
 #[test]
@@ -237,6 +274,17 @@ fn the_command_line_walk_through_writes_the_report() {
     }
     // The extended patch runs.
     let run = patchboard(&["run", out.join("extended.yaml").to_str().unwrap(), "--t-end", "2"]);
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    // Also when the report went to a directory that did not exist, named relative to where the
+    // command ran: its paths are relative to the report, not to the working directory.
+    let fresh = std::process::Command::new(env!("CARGO_BIN_EXE_patchboard"))
+        .args(["diagnose", "--data", "data", "--out", "new/diag", "--patch"])
+        .arg(root().join("patches/fig4-baseline.yaml"))
+        .current_dir(dir.path())
+        .output()
+        .unwrap();
+    assert!(fresh.status.success(), "{}", String::from_utf8_lossy(&fresh.stderr));
+    let run = patchboard(&["run", dir.path().join("new/diag/extended.yaml").to_str().unwrap(), "--t-end", "2"]);
     assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
     // A units mismatch: exit 2, the file and line named, the report left as it was.
     let manifest = std::fs::read_to_string(data.join("recordings.yaml")).unwrap();

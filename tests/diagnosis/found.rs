@@ -1,6 +1,6 @@
 //! Hidden effects named and recovered; nothing hidden, nothing named.
 
-use super::{causes, recordings, rig, run_diagnosis, three, value};
+use super::{causes, manifest, recordings, rig, run_diagnosis, three, value};
 use crate::support::{load, patches};
 use patchboard_diagnose::model::{Model, ModelOptions};
 use patchboard_diagnose::{SynthOptions, Verdict};
@@ -182,4 +182,21 @@ fn the_spool_at_half_speed_names_pot_4_and_its_value() {
     let v = value(&d, "pot_pot4");
     assert!((v - 0.075).abs() < 0.0075, "pot 4 wanted at {v}, hidden at 0.075");
     assert!(d.partial.is_none(), "{:?}", d.partial);
+}
+
+/// One run: nothing can be held out, so the shares and the gain come from the in-sample error
+/// (said so), and the effect is still named, not taken for noise.
+#[test]
+fn one_run_is_judged_on_its_in_sample_error() {
+    let set = recordings(
+        &["rate_damping"],
+        &[("rd_c", 8.0e4)],
+        &manifest(&[("run0", 1.0, 35.0)], &["theta", "theta_dot", "p_l"], 6.0),
+        SynthOptions { noise: 0.01, seed: 3, ..rig() },
+    );
+    let d = run_diagnosis(&set);
+    assert!(!d.held_out);
+    assert!(causes(&d).contains(&"rate_damping"), "{:?}", causes(&d));
+    assert!((value(&d, "rate_damping") - 8.0e4).abs() < 8.0e3);
+    assert!(d.gain > 0.2, "gain {}", d.gain);
 }

@@ -62,6 +62,7 @@ pub fn diagnose(a: &DiagnoseArgs) -> anyhow::Result<u8> {
     let machine = Machine::build(&patch, &BuildOptions { pots: pot_mode(a.over.pots), ..BuildOptions::default() })
         .map_err(bad)?;
     set.check(&machine).map_err(bad)?;
+    set.check_plausible(&machine, patch.run.dt.unwrap_or(5e-4)).map_err(bad)?;
 
     let bar = ProgressBar::new(1);
     bar.set_style(

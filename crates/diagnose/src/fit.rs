@@ -298,7 +298,8 @@ pub fn mean(m: &BTreeMap<String, f64>) -> f64 {
 pub fn holdout(model: &Model, ctx: Context, start: &[f64]) -> Result<BTreeMap<String, f64>, SimError> {
     let runs = ctx.runs;
     if runs.len() < 2 {
-        return Ok(BTreeMap::new());
+        // One run: nothing can be held out; the in-sample error stands in (the report says so).
+        return Ok(finish(model, ctx, start, None)?.nrmse);
     }
     // Per held-out run: (channel, sum of squares, samples).
     type Part = Vec<(String, f64, usize)>;

@@ -12,6 +12,9 @@ use patchboard_patch::{closest, Diagnostic, Diagnostics, InputValue, Location, T
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
+/// The most steps one run's simulation may take: 1,000 s at dt = 0.5 ms, about a third of a
+/// second of Figure 4, which a diagnosis pays some 400 times.
+pub const MAX_STEPS: f64 = 2e6;
 /// The most rows a run's CSV may have: beyond it, decimate (and say so).
 pub const MAX_ROWS: usize = 1_000_000;
 /// The largest CSV read.
@@ -195,6 +198,58 @@ impl RecordingSet {
                     }
                     _ => {}
                 }
+            }
+        }
+        diags.into_result(())
+    }
+
+    /// Checks that the recordings could be what the patch's pens measure: no run so long that
+    /// its simulation at `dt` would take more than `MAX_STEPS` steps (a time column in ms spans
+    /// a thousand times its length), no channel that never changes (a sensor not connected),
+    /// no value beyond a thousand full scales (wrong units, or a corrupt column).
+    pub fn check_plausible(&self, machine: &Machine, dt: f64) -> Result<(), Diagnostics> {
+        let mut diags = Diagnostics::default();
+        let scales: BTreeMap<&str, f64> = machine.pens().map(|p| (p.id.as_str(), p.full_scale.abs())).collect();
+        for r in &self.runs {
+            let steps = r.t_end() / dt.max(1e-12);
+            if steps > MAX_STEPS {
+                diags.push(
+                    Diagnostic::new(
+                        Location::file_start(&r.file),
+                        format!(
+                            "run `{}` ends at t = {} s: simulated at dt = {dt} s that is {steps:.1e} steps, more than {MAX_STEPS:.0e}",
+                            r.name,
+                            r.t_end()
+                        ),
+                    )
+                    .help("is `t` in seconds? (a time column in ms makes a run a thousand times too long)"),
+                );
+            }
+            for (c, v) in &r.channels {
+                let fs = scales.get(c.as_str()).copied().unwrap_or(1.0);
+                if let Some((k, x)) = v.iter().enumerate().find(|(_, x)| x.abs() > 1e3 * fs) {
+                    diags.push(
+                        Diagnostic::new(
+                            Location { line: k + 2, ..Location::file_start(&r.file) },
+                            format!("`{c}` reads {x:e}, more than a thousand times its pen's full scale ({fs})"),
+                        )
+                        .help("check the column's units, or whether the column is the right one"),
+                    );
+                }
+            }
+        }
+        let channels: std::collections::BTreeSet<&String> = self.runs.iter().flat_map(|r| r.channels.keys()).collect();
+        for c in channels {
+            let mut values = self.runs.iter().filter_map(|r| r.channels.get(c)).flatten();
+            let Some(first) = values.next() else { continue };
+            if values.all(|x| x == first) {
+                diags.push(
+                    Diagnostic::new(
+                        Location::file_start(&self.dir.join("recordings.yaml")),
+                        format!("channel `{c}` never changes: every sample of every run reads {first}"),
+                    )
+                    .help("a sensor not connected, or a column of the wrong data: leave the column out"),
+                );
             }
         }
         diags.into_result(())

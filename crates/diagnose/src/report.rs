@@ -141,9 +141,10 @@ pub fn verdict_text(d: &Diagnosis, patch: &Patch) -> String {
         v => {
             let names: Vec<String> = d.causes.iter().map(|f| finding_text(f, patch)).collect();
             format!(
-                "{}: {}. Held-out error falls from {} to {} of full scale (gain {:.0} %).",
+                "{}: {}. {} error falls from {} to {} of full scale (gain {:.0} %).",
                 if v == Verdict::Ambiguous { "Ambiguous" } else { "Discrepancy" },
                 names.join("; and "),
+                if d.held_out { "Held-out" } else { "With one run nothing can be held out: the in-sample" },
                 pct(mean(&d.baseline_holdout)),
                 pct(mean(&d.extended_holdout)),
                 100.0 * d.gain
@@ -409,7 +410,7 @@ pub fn markdown(d: &Diagnosis, set: &RecordingSet, sentences: &[String], patch: 
 
 /// `to` relative to `from_dir`, when both exist; else `to` as given.
 fn relative(from_dir: &Path, to: &Path) -> String {
-    let (Ok(a), Ok(b)) = (from_dir.canonicalize(), to.canonicalize()) else { return to.display().to_string() };
+    let (Some(a), Ok(b)) = (resolved(from_dir), to.canonicalize()) else { return to.display().to_string() };
     let (ac, bc): (Vec<_>, Vec<_>) = (a.components().collect(), b.components().collect());
     let common = ac.iter().zip(&bc).take_while(|(x, y)| x == y).count();
     let mut p = PathBuf::new();
@@ -420,6 +421,32 @@ fn relative(from_dir: &Path, to: &Path) -> String {
         p.push(c);
     }
     p.display().to_string()
+}
+
+/// `dir` resolved as `canonicalize` would, though it need not exist yet (the report's
+/// directory is made after the report is written): its nearest existing ancestor resolved,
+/// and the rest appended.
+fn resolved(dir: &Path) -> Option<PathBuf> {
+    let abs = std::path::absolute(dir).ok()?;
+    let mut rest = Vec::new();
+    let mut at = abs.as_path();
+    loop {
+        if let Ok(c) = at.canonicalize() {
+            let mut out = c;
+            for part in rest.iter().rev() {
+                match part {
+                    std::path::Component::ParentDir => {
+                        out.pop();
+                    }
+                    std::path::Component::CurDir => {}
+                    other => out.push(other.as_os_str()),
+                }
+            }
+            return Some(out);
+        }
+        rest.push(at.components().next_back()?);
+        at = at.parent()?;
+    }
 }
 
 /// The corrected patch (`extended.yaml`, relative to `out`, where it will stand) and the mod

@@ -136,6 +136,9 @@ pub struct Diagnosis {
     pub minor_share: f64,
     /// The pots of the patch as it is (the dials on the machine, not those a hypothesis adds).
     pub dials: Vec<String>,
+    /// Whether the errors called held out are (two runs or more); with one run they are the
+    /// in-sample errors.
+    pub held_out: bool,
 }
 
 impl Diagnosis {

@@ -520,6 +520,7 @@ impl Work<'_> {
             threshold: self.opts.threshold,
             minor_share: self.opts.minor,
             dials: self.base_model.machine().pot_settings().into_iter().map(|(id, _)| id).collect(),
+            held_out: self.set.runs.len() > 1,
         };
         Ok((d, model))
     }
