@@ -374,3 +374,70 @@ fn an_out_directory_through_a_symlink_is_written_where_it_points() {
     let patch = set.manifest.patch.expect("the set names its patch");
     assert_eq!(patch.canonicalize().unwrap(), root().join(OSC).canonicalize().unwrap());
 }
+
+#[test]
+fn the_audit_after_the_fixes() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    // A member that diverges is said so, and the command fails (exit 1), in compare and sweep.
+    let grow = d.join("grow.yaml");
+    std::fs::write(
+        &grow,
+        "inputs:\n  g: {default: 1}\ncomponents:\n  p: {kind: pot, input: x, expression: g}\n  n: {kind: inverter, input: p}\n  x: {kind: integrator, inputs: [n], ic: -0.1}\npens:\n  - {id: x, signal: x}\nrun: {t_end: 40, dt: 0.001, sample: 0.01}\n",
+    )
+    .unwrap();
+    let out = run(&["compare", s(&grow), "examples/oscillator.yaml"]);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&out.stdout).contains("run `grow` diverged at t = "));
+    let out = run(&["sweep", s(&grow), "--vary", "g=0:1:3"]);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&out.stdout).contains("member `g_1` diverged at t = "));
+    // Repetitive operation within a stated count.
+    let e = fails(&["run", "examples/oscillator.yaml", "--rep-op", "100000000", "--op-time", "1"], 2);
+    assert!(e.contains("give 1 to 1000 repetitions"), "{e}");
+    // A board too big to draw is refused before its layout.
+    let big = d.join("big.yaml");
+    let comps: String = (0..2500).map(|k| format!("  i{k}: {{kind: inverter, input: i{}}}\n", k.max(1) - 1)).collect();
+    std::fs::write(
+        &big,
+        format!(
+            "components:\n  c: {{kind: constant, value: 0.5}}\n  i0: {{kind: inverter, input: c}}\n{}",
+            &comps[comps.find("  i1:").unwrap()..]
+        ),
+    )
+    .unwrap();
+    let started = Instant::now();
+    let e = fails(&["draw", s(&big), "--out", s(&d.join("big.svg"))], 2);
+    assert!(e.contains("more than the 2000 a schematic can show"), "{e}");
+    assert!(started.elapsed() < Duration::from_secs(10));
+    // A pen given twice to synth; two runs reading one file; a recording missing where it is named.
+    let e = fails(
+        &[
+            "synth",
+            "--patch",
+            "patches/fig4-baseline.yaml",
+            "--runs",
+            "examples/diagnosis/runs.yaml",
+            "--out",
+            s(&d.join("set")),
+            "--offset",
+            "theta=1",
+            "--offset",
+            "theta=2",
+        ],
+        2,
+    );
+    assert!(e.contains("`theta` is given twice"), "{e}");
+    let set = d.join("twice");
+    std::fs::create_dir(&set).unwrap();
+    let manifest = |runs: &str| std::fs::write(set.join("recordings.yaml"), format!("runs:\n{runs}")).unwrap();
+    std::fs::write(set.join("a.csv"), "t,theta\n0,0\n0.1,1\n").unwrap();
+    let report = d.join("dg");
+    let diagnose = ["diagnose", "--data", s(&set), "--patch", "patches/fig4-baseline.yaml", "--out", s(&report)];
+    manifest("  - {name: a, file: a.csv}\n  - {name: b, file: a.csv}\n");
+    let e = fails(&diagnose, 2);
+    assert!(e.contains("recordings.yaml:3:6: runs `a` and `b` read the same file `a.csv`"), "{e}");
+    manifest("  - {name: a, file: a.csv}\n  - {name: c, file: gone.csv}\n");
+    let e = fails(&diagnose, 2);
+    assert!(e.contains("recordings.yaml:3:6: cannot read the recording"), "{e}");
+}

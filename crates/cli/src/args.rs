@@ -158,6 +158,11 @@ impl RunArgs {
     /// The repetitive operation asked for, validated: `None` for a single run.
     pub fn rep_op(&self) -> Result<Option<patchboard_engine::RepOp>, String> {
         let (Some(repetitions), Some(op_time)) = (self.rep_op, self.op_time) else { return Ok(None) };
+        if !(1..=MAX_REPETITIONS).contains(&repetitions) {
+            return Err(format!(
+                "`--rep-op {repetitions}`: give 1 to {MAX_REPETITIONS} repetitions (each is recorded beside the others)"
+            ));
+        }
         let mut steps = Vec::new();
         for s in &self.steps {
             let (name, values) = s.split_once('=').ok_or_else(|| format!("`--step {s}` must read NAME=V1,V2,…"))?;
@@ -169,6 +174,10 @@ impl RunArgs {
         Ok(Some(patchboard_engine::RepOp { repetitions, op_time, steps }))
     }
 }
+
+/// The most repetitions `--rep-op` records: a panel's display shows tens of curves, and each
+/// repetition is a column of every pen.
+pub const MAX_REPETITIONS: usize = 1000;
 
 #[derive(Debug, Args)]
 pub struct CheckArgs {

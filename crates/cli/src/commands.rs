@@ -268,6 +268,18 @@ fn draw(a: &DrawArgs) -> anyhow::Result<u8> {
         plain.over.mods.clear();
         Some(load_patch(&plain)?)
     };
+    // Laid out before it is drawn, and the layout's crossing reduction grows faster than the
+    // patch: a board past what any sheet shows is refused at once, not after minutes.
+    const MAX_DRAWN: usize = 2000;
+    if patch.components.len() > MAX_DRAWN {
+        errln!(
+            "error: {}: {} components, more than the {MAX_DRAWN} a schematic can show",
+            a.patch.patch.display(),
+            patch.components.len()
+        );
+        errln!("  help: draw the patch in parts (a patch per subsystem), or list it with `patchboard check`");
+        return Err(Exit(2).into());
+    }
     let started = std::time::Instant::now();
     let schematic = crate::draw::schematic(&patch, base.as_ref(), &describe(&patch));
     let layout = schematic.layout().map_err(|e| {

@@ -94,6 +94,18 @@ pub fn compare(a: &CompareArgs) -> anyhow::Result<u8> {
     outln!(
         "max |x|, RMS over the run; travel = Σ|Δx| between samples; rises = upward crossings of 0 (e.g. gear starts)"
     );
+    let mut diverged = false;
+    for (name, _, run) in &runs {
+        if let Some(d) = &run.diverged {
+            outln!(
+                "run `{name}` diverged at t = {:.4} s: {} reached {:e} machine units; its figures end there",
+                d.t,
+                d.component,
+                d.value
+            );
+            diverged = true;
+        }
+    }
     if let Some(path) = &a.plot {
         let lanes = pens
             .iter()
@@ -141,7 +153,7 @@ pub fn compare(a: &CompareArgs) -> anyhow::Result<u8> {
         })?;
         outln!("wrote {}", path.display());
     }
-    Ok(0)
+    Ok(u8::from(diverged))
 }
 
 /// A CSV field, quoted when it holds a comma or a quote (a command setting does).

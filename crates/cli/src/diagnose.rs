@@ -184,7 +184,9 @@ fn pairs(option: &str, items: &[String]) -> anyhow::Result<BTreeMap<String, f64>
             return Err(bad_message(format!("{option} {o}: write PEN=V, e.g. {option} theta=0.5")));
         };
         let v: f64 = v.trim().parse().map_err(|_| bad_message(format!("{option} {o}: `{v}` is not a number")))?;
-        out.insert(c.trim().to_string(), v);
+        if out.insert(c.trim().to_string(), v).is_some() {
+            return Err(bad_message(format!("{option} {o}: `{}` is given twice; give each pen once", c.trim())));
+        }
     }
     Ok(out)
 }
@@ -226,7 +228,9 @@ pub fn synth(a: &SynthArgs) -> anyhow::Result<u8> {
     outdir::check(&a.out, &set_file, "a recording set").map_err(bad_message)?;
     let set = match patchboard_diagnose::synth(&patch, &manifest, &opts) {
         Ok(s) => s,
-        Err(SynthError::Invalid(m)) => return Err(bad_message(format!("{}: {m}", a.runs.display()))),
+        Err(SynthError::Invalid(m)) => {
+            return Err(bad_message(format!("{m} (recording the runs of {})", a.runs.display())))
+        }
         Err(e) => return Err(e.into()),
     };
     // The set names its patch, relative to where it stands, so that `diagnose --data` finds it.

@@ -290,7 +290,26 @@ pub fn sweep(a: &SweepArgs) -> anyhow::Result<u8> {
         outln!("wrote {}", path.display());
     }
     let halted = members.iter().any(|m| m.run.halted && !m.run.overloads.is_empty());
-    Ok(if halted && a.run.halt_on_overload { 3 } else { 0 })
+    let mut diverged = false;
+    for m in &members {
+        if let Some(d) = &m.run.diverged {
+            outln!(
+                "member `{}` diverged at t = {:.4} s: {} reached {:e} machine units; its figures end there",
+                m.stem,
+                d.t,
+                d.component,
+                d.value
+            );
+            diverged = true;
+        }
+    }
+    Ok(if diverged {
+        1
+    } else if halted && a.run.halt_on_overload {
+        3
+    } else {
+        0
+    })
 }
 
 fn varies(specs: &[String]) -> anyhow::Result<Vec<Vary>> {

@@ -130,6 +130,20 @@ impl Manifest {
                                         .help("every run needs its own name: it names its file"),
                                 );
                             }
+                            if let Some(o) = runs.iter().find(|o| o.file.is_some() && o.file == run.file) {
+                                diags.push(
+                                    Diagnostic::new(
+                                        run.location.clone(),
+                                        format!(
+                                            "runs `{}` and `{}` read the same file `{}`",
+                                            o.name,
+                                            run.name,
+                                            run.file.as_deref().unwrap_or("")
+                                        ),
+                                    )
+                                    .help("each run is its own recording: give each its own CSV"),
+                                );
+                            }
                             runs.push(run);
                         }
                     }

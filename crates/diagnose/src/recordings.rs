@@ -7,7 +7,7 @@
 
 use crate::manifest::{Manifest, RunSpec, RunValue};
 use patchboard_engine::{KnobKind, Machine};
-use patchboard_patch::input::read_text;
+use patchboard_patch::input::read_named;
 use patchboard_patch::{closest, Diagnostic, Diagnostics, InputValue, Location, TimeFunction};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -104,7 +104,7 @@ impl RecordingSet {
                     _ => None,
                 })
                 .collect();
-            match read_csv(&path, &commands) {
+            match read_csv(&path, &commands, &spec.location) {
                 Ok((t, channels, columns)) => runs.push(Measured {
                     name: spec.name.clone(),
                     spec: spec.clone(),
@@ -341,8 +341,9 @@ pub fn value_yaml(v: &RunValue) -> String {
 /// Sample times, the pens' columns and the command columns.
 type Columns = (Vec<f64>, BTreeMap<String, Vec<f64>>, BTreeMap<String, Vec<f64>>);
 
-fn read_csv(path: &Path, commands: &[&str]) -> Result<Columns, Diagnostics> {
-    let text = read_text(path, "the recording", CSV_LIMIT)?;
+fn read_csv(path: &Path, commands: &[&str], named_at: &Location) -> Result<Columns, Diagnostics> {
+    // A file that cannot be read is reported where the manifest names it.
+    let text = read_named(path, "the recording", CSV_LIMIT, named_at)?;
     let at = |line: usize| Location { line, ..Location::file_start(path) };
     let err = |line: usize, m: String| Diagnostics::from(Diagnostic::new(at(line), m));
     let first = text.lines().next().unwrap_or("");

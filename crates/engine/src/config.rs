@@ -79,7 +79,7 @@ pub enum RunError {
     Config(String),
     #[error("the adaptive step fell below {h:e} s at t = {t:.6} s: the patch is stiff or chatters there")]
     StepTooSmall { t: f64, h: f64 },
-    #[error("the run took more than {steps} steps by t = {t:.6} s: raise --dt (rk4) or the tolerances (dopri), or shorten t_end")]
+    #[error("the run took more than {steps} steps by t = {t:.6} s: raise --dt, or shorten t_end (with --method dopri, a patch that chatters takes tiny steps: try rk4)")]
     TooManySteps { t: f64, steps: usize },
 }
 
