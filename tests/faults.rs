@@ -105,9 +105,12 @@ fn inputs_that_are_no_regular_files_are_refused_at_once() {
         (vec!["pots", s(&osc), "--table", s(&fifo)], "the pot table is not a regular file"),
         (
             vec!["diagnose", "--data", s(&set(dir.path(), "zero", "/dev/zero")), "--patch", s(&osc)],
-            "the recording is not",
+            "recordings.yaml:2:6: the recording /dev/zero is not a regular file",
         ),
-        (vec!["diagnose", "--data", s(&set(dir.path(), "fifo", s(&fifo))), "--patch", s(&osc)], "the recording is not"),
+        (
+            vec!["diagnose", "--data", s(&set(dir.path(), "fifo", s(&fifo))), "--patch", s(&osc)],
+            "is not a regular file (a device, a FIFO or a socket)",
+        ),
         (vec!["diagnose", "--data", s(&fifo), "--patch", s(&osc)], "recordings.yaml"),
     ] {
         let stderr = fails(&args, 2);
@@ -392,6 +395,13 @@ fn the_audit_after_the_fixes() {
     let out = run(&["sweep", s(&grow), "--vary", "g=0:1:3"]);
     assert_eq!(out.status.code(), Some(1));
     assert!(String::from_utf8_lossy(&out.stdout).contains("member `g_1` diverged at t = "));
+    // A hard link to the patch read is the patch: not written over.
+    let (patch, link) = (d.join("osc.yaml"), d.join("link.yaml"));
+    std::fs::copy(root().join("examples/oscillator.yaml"), &patch).unwrap();
+    std::fs::hard_link(&patch, &link).unwrap();
+    let e = fails(&["run", s(&link), "--csv", s(&patch)], 2);
+    assert!(e.contains("that is a file the command reads"), "{e}");
+    assert!(std::fs::read_to_string(&patch).unwrap().starts_with("patch: oscillator"));
     // Repetitive operation within a stated count.
     let e = fails(&["run", "examples/oscillator.yaml", "--rep-op", "100000000", "--op-time", "1"], 2);
     assert!(e.contains("give 1 to 1000 repetitions"), "{e}");

@@ -139,6 +139,22 @@ pub struct Outputs {
     files: HashMap<PathBuf, String>,
     /// The files the command reads: none may be written over.
     inputs: Vec<PathBuf>,
+    /// The same files as (device, inode): a hard link to an input is the input.
+    inodes: Vec<(u64, u64)>,
+}
+
+/// A file's (device, inode), where the platform has them.
+fn inode(path: &Path) -> Option<(u64, u64)> {
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::MetadataExt;
+        std::fs::metadata(path).ok().map(|m| (m.dev(), m.ino()))
+    }
+    #[cfg(not(unix))]
+    {
+        let _ = path;
+        None
+    }
 }
 
 impl Outputs {
@@ -151,6 +167,7 @@ impl Outputs {
         if let Ok(p) = path.canonicalize() {
             self.inputs.push(p);
         }
+        self.inodes.extend(inode(path));
         self
     }
 
@@ -176,7 +193,7 @@ impl Outputs {
                 path.display()
             ));
         }
-        if self.inputs.contains(&key) {
+        if self.inputs.contains(&key) || inode(&key).is_some_and(|i| self.inodes.contains(&i)) {
             return refuse(format!("{what} {}: that is a file the command reads; name another", path.display()));
         }
         if let Err(e) = probe(&target) {
