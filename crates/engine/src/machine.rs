@@ -100,8 +100,12 @@ impl Machine {
                         format!("input `{}` names no component of the patch", input.source),
                     )
                     .component(&c.id);
-                    if let Some(s) = closest(&input.source, ids()) {
-                        d = d.help(format!("did you mean `{s}`?"));
+                    // A suggestion searches every id: only for the diagnostics that are printed,
+                    // so that thousands of bad inputs cost no quadratic search.
+                    if diags.len() < patchboard_patch::diag::PRINT_LIMIT {
+                        if let Some(s) = closest(&input.source, ids()) {
+                            d = d.help(format!("did you mean `{s}`?"));
+                        }
                     }
                     diags.push(d);
                 }
