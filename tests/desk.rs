@@ -246,3 +246,36 @@ fn format_comes_from_the_extension() {
         assert!(e.contains(bad) && e.contains("`.png` or `.svg`"), "{e}");
     }
 }
+
+/// CSV numbers as a user reads them: each the shortest text that reads back to the same f64
+/// (an exponent where it is shorter), and times exact multiples of the sample interval, with
+/// no float noise (`0.35`, never `0.35000000000000003`).
+#[test]
+fn csv_numbers_are_shortest_and_times_exact() {
+    let yaml = "components:\n  one: {kind: constant, value: -0.5}\n  x: {kind: integrator, inputs: [one]}\n  k: {kind: pot, input: y, setting: 0.9}\n  y: {kind: integrator, inputs: [k*10], ic: -1}\npens:\n  - {id: x, signal: x}\n  - {id: y, signal: y}\n";
+    let run = crate::support::machine(yaml)
+        .run(&patchboard_engine::RunConfig { t_end: 12.0, dt: 0.01, sample: 0.05, ..Default::default() })
+        .unwrap();
+    let mut bytes = Vec::new();
+    run.recording.write_csv(&mut bytes).unwrap();
+    let text = String::from_utf8(bytes).unwrap();
+    let mut rows = text.lines();
+    assert_eq!(rows.next(), Some("t,x,y"));
+    let mut saw_exponent = false;
+    for (k, row) in rows.enumerate() {
+        let cells: Vec<&str> = row.split(',').collect();
+        // The time is k × 0.05 written as a decimal would be.
+        let want = format!("{}", (k as f64 * 5.0).round() / 100.0);
+        assert_eq!(cells[0], want, "row {k}: {row}");
+        for c in &cells[1..] {
+            let v: f64 = c.parse().unwrap();
+            // Shortest: Rust's `{}` of the same number, or its `{:e}` when that is shorter.
+            let (plain, exp) = (format!("{v}"), format!("{v:e}"));
+            let shortest = if exp.len() < plain.len() { exp } else { plain };
+            assert_eq!(*c, shortest, "row {k}: {row}");
+            saw_exponent |= c.contains('e');
+        }
+    }
+    // y decays as e^(−9t): by 12 s its samples are far below 1e-5, written with an exponent.
+    assert!(saw_exponent, "{text}");
+}
