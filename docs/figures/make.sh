@@ -34,6 +34,9 @@ pb draw patches/fig4-baseline.yaml --mod $m/fig10-viscous-damping.yaml --out $ou
 pb draw patches/fig4-baseline.yaml --mod $m/fig16-still-water-drag.yaml --out $out/fig16-schematic.png
 # Phase portrait of the baseline: θ̇ against θ.
 pb run patches/fig4-baseline.yaml --xy theta:theta_dot --plot $out/fig5-phase.png
+pb run patches/fig4-baseline.yaml --xy theta:p_l --plot $out/fig5-theta-pl.png
+pb run examples/textbook/van-der-pol.yaml --xy x:v --plot $out/van-der-pol-phase.png
+pb run examples/textbook/lorenz.yaml --xy x:z --xy x:y --plot $out/lorenz-phase.png
 # The search for the damping level (docs/figures.md, "Sweeping a33"): a33 from 0 to 0.12 with the Figure 10 mod.
 sweep=$(mktemp -d)
 pb sweep patches/fig4-baseline.yaml --mod patches/mods/fig10-viscous-damping.yaml --vary a33=0:0.12:7 \
