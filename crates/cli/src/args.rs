@@ -339,6 +339,7 @@ pub struct DiagnoseArgs {
     pub pots_fitted: usize,
 }
 
+/// `--drift`: on every channel, on none, or where it pays.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum DriftArg {
     On,

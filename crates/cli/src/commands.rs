@@ -1,11 +1,11 @@
 //! Each subcommand: load, call the libraries, print.
 
-use crate::args::{CheckArgs, Cli, Command, DrawArgs, MethodArg, PatchArgs, Pots, PotsArgs, RunArgs, RunSettings};
-use crate::output::{self, Outputs};
+use crate::args::{CheckArgs, Cli, Command, DrawArgs, PotsArgs, RunArgs, RunSettings};
+use crate::output;
+use crate::setup::{build_machine, describe, load_patch, outputs, run_config, run_machine};
 use crate::{charts, scaling, Exit};
-use anyhow::Context;
 use patchboard_engine::components::KINDS;
-use patchboard_engine::{BuildOptions, Machine, Method, PotMode, Run, RunConfig};
+use patchboard_engine::{Machine, Method, Run, RunConfig};
 use patchboard_patch::potcheck::{self, PotTable};
 use patchboard_patch::Patch;
 
@@ -26,66 +26,6 @@ pub fn dispatch(cli: Cli) -> anyhow::Result<u8> {
             Ok(0)
         }
     }
-}
-
-/// The patch with its mods and `--set` overrides applied; diagnostics printed on failure.
-pub fn load_patch(a: &PatchArgs) -> anyhow::Result<Patch> {
-    let mut patch = Patch::load(&a.patch).map_err(|d| {
-        errln!("{d}");
-        Exit(2)
-    })?;
-    for m in &a.over.mods {
-        patch.apply_mod(m).map_err(|d| {
-            errln!("{d}");
-            Exit(2)
-        })?;
-    }
-    let mut bad = false;
-    for s in &a.over.sets {
-        let result = match s.split_once('=') {
-            Some((name, value)) => patch.set(name.trim(), value.trim()),
-            None => Err(format!("`--set {s}` must read NAME=VALUE")),
-        };
-        if let Err(m) = result {
-            errln!("error: --set {s}: {m}");
-            bad = true;
-        }
-    }
-    if bad {
-        return Err(Exit(2).into());
-    }
-    Ok(patch)
-}
-
-pub fn pot_mode(p: Pots) -> PotMode {
-    match p {
-        Pots::Settings => PotMode::Settings,
-        Pots::Computed => PotMode::Computed,
-    }
-}
-
-pub fn build_machine(patch: &Patch, a: &PatchArgs) -> anyhow::Result<Machine> {
-    let pots = match a.over.pots {
-        Pots::Settings => PotMode::Settings,
-        Pots::Computed => PotMode::Computed,
-    };
-    Machine::build(patch, &BuildOptions { pots, ..BuildOptions::default() }).map_err(|d| {
-        errln!("{d}");
-        Exit(2).into()
-    })
-}
-
-pub fn describe(patch: &Patch) -> String {
-    let mut s = patch.title.clone().unwrap_or_else(|| patch.name.clone());
-    if !patch.mods.is_empty() {
-        s.push_str(&format!(" + {}", patch.mods.join(" + ")));
-    }
-    s
-}
-
-/// The output checks of a command on `patch`: nothing it reads may be written over.
-pub fn outputs(patch: &PatchArgs) -> Outputs {
-    patch.over.mods.iter().fold(Outputs::new().reads(&patch.patch), |o, m| o.reads(m))
 }
 
 fn check(a: &CheckArgs) -> anyhow::Result<u8> {
@@ -135,43 +75,6 @@ fn check(a: &CheckArgs) -> anyhow::Result<u8> {
 fn write_scaling_json(path: &std::path::Path, report: &scaling::Report) -> anyhow::Result<()> {
     let text = serde_json::to_string_pretty(&report.json())?;
     output::write_atomic(path, |w| writeln!(w, "{text}"))
-}
-
-/// The run settings: the command line over the patch's `run:` defaults over the engine's.
-pub fn run_config(patch: &Patch, a: &RunSettings) -> anyhow::Result<RunConfig> {
-    let d = &patch.run;
-    let method = match a.method {
-        Some(MethodArg::Rk4) => Method::Rk4,
-        Some(MethodArg::Dopri) => Method::Dopri,
-        None => match d.method.as_deref() {
-            Some(m) => m.parse().map_err(|e: String| anyhow::anyhow!("{}: run.method: {e}", patch.file.display()))?,
-            None => Method::Rk4,
-        },
-    };
-    let defaults = RunConfig::default();
-    let cfg = RunConfig {
-        t_end: a.t_end.or(d.t_end).unwrap_or(defaults.t_end),
-        dt: a.dt.or(d.dt).unwrap_or(defaults.dt),
-        sample: a.sample.or(d.sample).unwrap_or(defaults.sample),
-        method,
-        halt_on_overload: a.halt_on_overload,
-        ..defaults
-    };
-    if let Err(e) = cfg.validate() {
-        errln!("error: {e}");
-        return Err(Exit(2).into());
-    }
-    Ok(cfg)
-}
-
-/// Runs `machine` on `cfg`, the settings checked against its program first (a sample-hold's
-/// period against the step budget): a bad setting is explained and exits 2.
-pub fn run_machine(machine: &Machine, cfg: &RunConfig) -> anyhow::Result<Run> {
-    if let Err(e) = cfg.validate_for(machine.program()) {
-        errln!("error: {e}");
-        return Err(Exit(2).into());
-    }
-    machine.run(cfg).context("the run failed")
 }
 
 fn run(a: &RunArgs) -> anyhow::Result<u8> {

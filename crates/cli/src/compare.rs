@@ -4,8 +4,8 @@
 
 use crate::args::CompareArgs;
 use crate::charts;
-use crate::commands::{build_machine, load_patch, run_config, run_machine};
 use crate::output::{write_atomic, Outputs};
+use crate::setup::{build_machine, load_patch, run_config, run_machine};
 use patchboard_patch::Patch;
 use patchboard_plot::{Chart, Lane, Trace};
 

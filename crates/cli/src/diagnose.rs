@@ -1,7 +1,7 @@
 //! `patchboard diagnose` and `patchboard synth`.
 
 use crate::args::{DiagnoseArgs, DriftArg, OffsetsArg, PatchArgs, SynthArgs};
-use crate::commands::{load_patch, pot_mode};
+use crate::setup::{load_patch, pot_mode};
 use crate::{outdir, Exit};
 use anyhow::Context;
 use indicatif::{ProgressBar, ProgressStyle};
@@ -110,7 +110,8 @@ pub fn diagnose(a: &DiagnoseArgs) -> anyhow::Result<u8> {
     let ext_pred = ext_model.simulate(&set.runs, &d.extended.values)?;
     let scales: BTreeMap<String, f64> = machine.pens().map(|p| (p.id.clone(), p.full_scale.abs())).collect();
     let units: BTreeMap<String, String> = machine.pens().map(|p| (p.id.clone(), p.unit.clone())).collect();
-    let ctx = FitContext { runs: &set.runs, scales: &scales, nuis: nuisances };
+    // The symptoms under the nuisances the diagnosis settled on, not those it was left to choose.
+    let ctx = FitContext { runs: &set.runs, scales: &scales, nuis: d.nuisances };
     let analysed = symptoms::analyse(ctx, &base_pred, &units);
     let sentences = symptoms::describe(&analysed, &d.noise, &scales);
 

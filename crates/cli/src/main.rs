@@ -13,6 +13,7 @@ mod draw;
 mod outdir;
 mod output;
 mod scaling;
+mod setup;
 mod sweep;
 
 use std::process::ExitCode;

@@ -8,8 +8,8 @@
 
 use crate::args::SweepArgs;
 use crate::charts;
-use crate::commands::{build_machine, describe, load_patch, outputs, run_config};
 use crate::output::write_atomic;
+use crate::setup::{build_machine, describe, load_patch, outputs, run_config};
 use crate::Exit;
 use anyhow::Context;
 use patchboard_engine::recorder::sample_time;

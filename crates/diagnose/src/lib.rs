@@ -31,6 +31,7 @@ pub mod model;
 pub mod nuisance;
 pub mod recordings;
 pub mod report;
+mod rivals;
 pub mod screen;
 pub mod select;
 mod stages;

@@ -67,6 +67,7 @@ pub enum Drift {
 }
 
 impl Drift {
+    /// The reading in a word, for report.json (the channels that drift are in `drifts_found`).
     pub fn as_str(&self) -> &'static str {
         match self {
             Drift::Off => "off",

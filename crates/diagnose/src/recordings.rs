@@ -12,8 +12,8 @@ use patchboard_patch::{closest, Diagnostic, Diagnostics, InputValue, Location, T
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
-/// The most steps one run's simulation may take: 1,000 s at dt = 0.5 ms, about a third of a
-/// second of Figure 4, which a diagnosis pays some 400 times.
+/// The most steps one run's simulation may take: 1,000 s at dt = 0.5 ms, which a diagnosis
+/// pays some 400 times.
 pub const MAX_STEPS: f64 = 2e6;
 /// The most rows a run's CSV may have: beyond it, decimate (and say so).
 pub const MAX_ROWS: usize = 1_000_000;

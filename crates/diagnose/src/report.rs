@@ -100,7 +100,7 @@ pub fn finding_body(f: &Finding, patch: &Patch) -> String {
                 s
             })
             .collect();
-        return each.join("; ");
+        return each.join("; ") + &same_dials_text(f);
     }
     let params: Vec<String> = f
         .params()
@@ -115,17 +115,29 @@ pub fn finding_body(f: &Finding, patch: &Patch) -> String {
     if !f.pots.is_empty() {
         let moved: Vec<String> = f.pots.iter().map(|(id, a, b)| format!("{id} {} → {}", sig(*a), sig(*b))).collect();
         let _ = write!(s, " (on the dials: {})", moved.join(", "));
-        if !f.same_dials.is_empty() {
-            let dials: Vec<&str> = f.pots.iter().map(|(id, _, _)| id.as_str()).collect();
-            let _ = write!(
-                s,
-                "; on the machine that is the change {} alone would make ({}), so the recordings cannot tell it from a dial set wrong: the physics is a reason for the dial's error",
-                if dials.len() == 1 { format!("resetting {}", dials[0]) } else { format!("resetting {}", dials.join(", ")) },
-                f.same_dials.join(", ")
-            );
-        }
+        s.push_str(&same_dials_text(f));
     }
     s
+}
+
+/// What the rivals on the same dials mean, for a physical effect or for pots freed.
+fn same_dials_text(f: &Finding) -> String {
+    if f.same_dials.is_empty() {
+        return String::new();
+    }
+    let dials: Vec<&str> = f.pots.iter().map(|(id, _, _)| id.as_str()).collect();
+    match f.hypothesis.effect {
+        Effect::Pots(_) => format!(
+            "; {} move{} these dials to the same place: a reason the dials are off, which the recordings cannot tell from a mis-set dial",
+            f.same_dials.join(", "),
+            if f.same_dials.len() == 1 { "s" } else { "" }
+        ),
+        _ => format!(
+            "; on the machine that is the change resetting {} alone would make ({}), so the recordings cannot tell it from a dial set wrong: the physics is a reason for the dial's error",
+            dials.join(", "),
+            f.same_dials.join(", ")
+        ),
+    }
 }
 
 /// The verdict in one paragraph.
@@ -246,6 +258,7 @@ pub fn json(d: &Diagnosis, symptoms: &[ChannelSymptoms], sentences: &[String], p
         "nuisances": {"offsets": d.nuisances.offsets.as_str(), "drift": d.nuisances.drift.as_str(),
                       "offsets_found": d.extended.found.offsets, "drifts_found": d.extended.found.drifts},
         "gain": d.gain,
+        "held_out": d.held_out,
         "criteria": {"bic_threshold": d.threshold, "minor_share_sigma": d.minor_share},
         "noise": d.noise,
         "simulations": d.simulations,
@@ -277,13 +290,21 @@ pub fn markdown(d: &Diagnosis, set: &RecordingSet, sentences: &[String], patch: 
         let single = d.ranking.iter().find(|r| r.hypothesis.id == f.hypothesis.id).map_or(f64::NAN, |r| r.delta_bic);
         let _ = writeln!(
             s,
-            "- {}: alone it improves BIC by {:.0}; added, it lowers the held-out error by {:.2} σ of the noise.",
-            f.hypothesis.id, -single, f.share
+            "- {}: alone it improves BIC by {:.0}; added, it lowers the {} error by {:.2} σ of the noise.",
+            f.hypothesis.id,
+            -single,
+            if d.held_out { "held-out" } else { "in-sample" },
+            f.share
         );
     }
     let _ = writeln!(
         s,
-        "- Held-out error (each run predicted from the others): {} → {} of full scale (gain {:.0} %). Intervals are 95 %, widened for correlated residuals.",
+        "- {}: {} → {} of full scale (gain {:.0} %). Intervals are 95 %, widened for correlated residuals.",
+        if d.held_out {
+            "Held-out error (each run predicted from the others)"
+        } else {
+            "In-sample error (one run: nothing can be held out)"
+        },
         pct(mean(&d.baseline_holdout)),
         pct(mean(&d.extended_holdout)),
         100.0 * d.gain
@@ -382,7 +403,7 @@ pub fn markdown(d: &Diagnosis, set: &RecordingSet, sentences: &[String], patch: 
             );
         }
     }
-    if !d.extended.found.offsets.is_empty() {
+    if !d.extended.found.offsets.is_empty() || !d.extended.found.drifts.is_empty() {
         s.push_str("\n## Nuisances (recording − simulation)\n\n");
         for (c, o) in &d.extended.found.offsets {
             let v: Vec<String> = o.iter().map(|x| sig(*x)).collect();

@@ -36,11 +36,10 @@ pub struct Options<'a> {
 impl Options<'_> {
     pub const THRESHOLD: f64 = 10.0;
     pub const AMBIGUITY: f64 = 6.0;
-    /// Chosen by measurement (docs/diagnosis.md): on 43 rig-like sets and the tests' sets, the
-    /// smallest physical effects hidden (a leak of 0.008 in³/s/psi under 1 % noise, a rate
-    /// damping of 5,000) bought 0.23–0.59 σ of held-out error, and transducer lags of 20–40 ms
-    /// 0.19–0.24 σ; with nothing hidden no effect was found at all. An effect below 0.15 σ
-    /// lowers the held-out RMS by about 1 %: a recalibration, not a cause.
+    /// Chosen by measurement (docs/diagnosis.md, "How the defaults and the minor fraction
+    /// were chosen"): the smallest physical effects hidden in the calibration and test sets
+    /// bought 0.23 σ of held-out error and more; an effect below 0.15 σ lowers the held-out RMS
+    /// by about 1 %: a recalibration, not a cause.
     pub const MINOR: f64 = 0.15;
 }
 
@@ -133,6 +132,7 @@ pub struct Diagnosis {
     /// The criteria it was held to: the BIC an effect must gain, and the share of the noise
     /// (held-out) below which an effect is minor.
     pub threshold: f64,
+    /// In units of the noise (σ averaged over channels).
     pub minor_share: f64,
     /// The pots of the patch as it is (the dials on the machine, not those a hypothesis adds).
     pub dials: Vec<String>,

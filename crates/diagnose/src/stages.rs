@@ -410,41 +410,12 @@ impl Work<'_> {
         }
         self.tick("held out the extended patch");
         self.cost("held out");
-        // A rival that fits as well but moves the very dials the first effect moves is no rival:
-        // on the machine it is the same change (freeing a pot that a physical effect scales).
-        if let Some(first) = findings.first_mut() {
-            let best =
-                e.ranked.iter().find(|r| r.hypothesis.id == first.hypothesis.id).map_or(f64::INFINITY, |r| r.fit.bic);
-            let mut dials: Vec<&str> = first.pots.iter().map(|(id, _, _)| id.as_str()).collect();
-            dials.sort_unstable();
-            for r in &e.ranked {
-                // Pots freed can reach whatever those dials do, so they are the same change
-                // whatever their score (they pay for the search through the pots); another
-                // physical effect only when it fits as well.
-                let free = matches!(r.hypothesis.effect, Effect::Pots(_));
-                if x.chosen.iter().any(|c| c.id == r.hypothesis.id)
-                    || (!free && (r.fit.bic - best).abs() >= self.opts.ambiguity)
-                {
-                    continue;
-                }
-                let theirs = match &r.hypothesis.effect {
-                    Effect::Pots(ids) => ids.clone(),
-                    _ => self
-                        .model_of(std::slice::from_ref(&r.hypothesis))
-                        .and_then(|m| m.pots_moved(&r.fit.values))?
-                        .into_iter()
-                        .map(|(id, _, _)| id)
-                        .collect(),
-                };
-                let mut theirs: Vec<&str> = theirs.iter().map(String::as_str).collect();
-                theirs.sort_unstable();
-                if !dials.is_empty() && theirs == dials {
-                    first.same_dials.push(r.hypothesis.id.clone());
-                }
-            }
-        }
-        let (causes, minor): (Vec<Finding>, Vec<Finding>) =
+        let (mut causes, mut minor): (Vec<Finding>, Vec<Finding>) =
             findings.into_iter().partition(|f| f.share >= self.opts.minor);
+        // The leading effect's rivals on the same dials are the same change (`rivals.rs`).
+        if let Some(lead) = if causes.is_empty() { minor.first_mut() } else { causes.first_mut() } {
+            lead.same_dials = self.same_dials(&e, &x, lead)?;
+        }
         let mut ambiguous_with = Vec::new();
         let mut experiment = None;
         if let Some(first) = causes.first().or(minor.first()) {
@@ -551,7 +522,7 @@ impl Work<'_> {
                     // Where it was fitted, or at its neutral values if that is now worse (it is
                     // then at best the patch as it is, as far as was looked).
                     let at = finish(&m, ctx, &r.fit.values, None)?;
-                    if at.bic > baseline {
+                    if at.sse > e.baseline.sse {
                         finish(&m, ctx, &m.neutral(), None)?
                     } else {
                         at

@@ -120,8 +120,10 @@ impl Machine {
                         pen.location.clone(),
                         format!("pen `{}` records `{}`, which is no component of the patch", pen.id, pen.signal),
                     );
-                    if let Some(s) = closest(&pen.signal, ids()) {
-                        d = d.help(format!("did you mean `{s}`?"));
+                    if diags.len() < patchboard_patch::diag::PRINT_LIMIT {
+                        if let Some(s) = closest(&pen.signal, ids()) {
+                            d = d.help(format!("did you mean `{s}`?"));
+                        }
                     }
                     diags.push(d);
                 }

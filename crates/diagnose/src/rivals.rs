@@ -1,0 +1,58 @@
+//! Rivals that are no rivals: explanations that move exactly the dials the leading effect
+//! moves. On the machine they are the same change — a pot freed that a physical effect scales,
+//! or another effect acting on the same pots as well — so there is no ambiguity to resolve;
+//! the report names them beside the effect instead.
+
+use crate::catalogue::Effect;
+use crate::model::SimError;
+use crate::select::Finding;
+use crate::stages::{Explanation, Explored, Work};
+
+/// How close a freed pot must come to the dial the leading effect sets, as a fraction of it,
+/// to be the same change.
+const SAME_DIAL: f64 = 0.02;
+
+impl Work<'_> {
+    /// The hypotheses of the ranking that move the very dials `lead` moves, to where it moves
+    /// them: pots freed that land within 2 % of its dials, whatever their score (they pay for
+    /// the search through the pots); another effect on the same pots only when it fits as well.
+    pub(crate) fn same_dials(&self, e: &Explored, x: &Explanation, lead: &Finding) -> Result<Vec<String>, SimError> {
+        let mut dials: Vec<&str> = lead.pots.iter().map(|(id, _, _)| id.as_str()).collect();
+        dials.sort_unstable();
+        if dials.is_empty() {
+            return Ok(Vec::new());
+        }
+        let best = e.ranked.iter().find(|r| r.hypothesis.id == lead.hypothesis.id).map_or(f64::INFINITY, |r| r.fit.bic);
+        let mut same = Vec::new();
+        for r in &e.ranked {
+            if x.chosen.iter().any(|c| c.id == r.hypothesis.id) || r.hypothesis.id == lead.hypothesis.id {
+                continue;
+            }
+            let ties = (r.fit.bic - best).abs() < self.opts.ambiguity;
+            let theirs: Vec<String> = match &r.hypothesis.effect {
+                Effect::Pots(ids) => {
+                    let lands = r.hypothesis.params.iter().zip(&r.fit.values).all(|(p, v)| {
+                        lead.pots.iter().any(|(id, _, to)| *id == p.input && (v - to).abs() <= SAME_DIAL * to.abs())
+                    });
+                    if !(lands || ties) {
+                        continue;
+                    }
+                    ids.clone()
+                }
+                _ if ties => self
+                    .model_of(std::slice::from_ref(&r.hypothesis))
+                    .and_then(|m| m.pots_moved(&r.fit.values))?
+                    .into_iter()
+                    .map(|(id, _, _)| id)
+                    .collect(),
+                _ => continue,
+            };
+            let mut theirs: Vec<&str> = theirs.iter().map(String::as_str).collect();
+            theirs.sort_unstable();
+            if theirs == dials {
+                same.push(r.hypothesis.id.clone());
+            }
+        }
+        Ok(same)
+    }
+}
