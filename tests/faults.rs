@@ -402,6 +402,20 @@ fn the_audit_after_the_fixes() {
     let e = fails(&["run", s(&link), "--csv", s(&patch)], 2);
     assert!(e.contains("that is a file the command reads"), "{e}");
     assert!(std::fs::read_to_string(&patch).unwrap().starts_with("patch: oscillator"));
+    // A bad expression is a bad patch for `pots` as for `check` (exit 2), and a long one is
+    // quoted clipped; so is a long `--set`.
+    let long = d.join("long.yaml");
+    let terms = vec!["0.001"; 5000].join("+");
+    std::fs::write(
+        &long,
+        format!("components:\n  c: {{kind: constant, value: 1}}\n  p: {{kind: pot, input: c, expression: {terms}}}\n"),
+    )
+    .unwrap();
+    let e = fails(&["pots", s(&long)], 2);
+    assert!(e.contains("bad expression") && e.len() < 2000, "{} bytes: {}", e.len(), &e[..e.len().min(300)]);
+    let huge = format!("omega={}", "[".repeat(100_000));
+    let e = fails(&["run", "examples/oscillator.yaml", "--set", &huge], 2);
+    assert!(e.len() < 2000, "{} bytes", e.len());
     // Repetitive operation within a stated count.
     let e = fails(&["run", "examples/oscillator.yaml", "--rep-op", "100000000", "--op-time", "1"], 2);
     assert!(e.contains("give 1 to 1000 repetitions"), "{e}");

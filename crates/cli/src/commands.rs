@@ -6,6 +6,7 @@ use crate::setup::{build_machine, describe, load_patch, outputs, run_config, run
 use crate::{charts, scaling, Exit};
 use patchboard_engine::components::KINDS;
 use patchboard_engine::{Machine, Method, Run, RunConfig};
+use patchboard_patch::diag::{clip, QUOTE_LIMIT};
 use patchboard_patch::potcheck::{self, PotTable};
 use patchboard_patch::Patch;
 
@@ -272,6 +273,9 @@ fn summary(patch: &Patch, machine: &Machine, cfg: &RunConfig, r: &Run) {
 
 fn pots(a: &PotsArgs) -> anyhow::Result<u8> {
     let patch = load_patch(&a.patch)?;
+    // A patch that does not build (a bad expression among them) is a bad patch here as in
+    // `check`, exit 2, not a pot out of tolerance.
+    build_machine(&patch, &a.patch)?;
     let beside = a.patch.patch.parent().map(|d| d.join("table2.yaml")).filter(|p| p.exists());
     let table = match a.table.clone().or(beside) {
         Some(path) => Some(PotTable::load(&path).map_err(|d| {
@@ -303,7 +307,8 @@ fn pots(a: &PotsArgs) -> anyhow::Result<u8> {
             outln!(
                 "{:<7} {:<58} {:>9} {:>9} {:>9}  {:<9} {}",
                 r.pot,
-                r.expression.as_deref().unwrap_or("—"),
+                // A table column, not the place to read a long expression whole (the JSON has it).
+                clip(r.expression.as_deref().unwrap_or("—"), 58),
                 f(r.computed),
                 f(r.setting),
                 f(r.published),
@@ -314,7 +319,7 @@ fn pots(a: &PotsArgs) -> anyhow::Result<u8> {
                 }
             );
             if let Some(reason) = r.reason.as_ref().filter(|_| !r.ok()) {
-                outln!("        ↳ {reason}");
+                outln!("        ↳ {}", clip(reason, 8 * QUOTE_LIMIT));
             }
         }
         let bad = rows.iter().filter(|r| !r.ok()).count();

@@ -7,6 +7,7 @@ use crate::output::Outputs;
 use crate::Exit;
 use anyhow::Context;
 use patchboard_engine::{BuildOptions, Machine, Method, PotMode, Run, RunConfig};
+use patchboard_patch::diag::{clip, QUOTE_LIMIT};
 use patchboard_patch::Patch;
 
 /// The patch with its mods and `--set` overrides applied; diagnostics printed on failure.
@@ -28,7 +29,7 @@ pub fn load_patch(a: &PatchArgs) -> anyhow::Result<Patch> {
             None => Err(format!("`--set {s}` must read NAME=VALUE")),
         };
         if let Err(m) = result {
-            errln!("error: --set {s}: {m}");
+            errln!("error: --set {}: {}", clip(s, QUOTE_LIMIT), clip(&m, 8 * QUOTE_LIMIT));
             bad = true;
         }
     }
