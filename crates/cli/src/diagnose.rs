@@ -70,10 +70,22 @@ pub fn diagnose(a: &DiagnoseArgs) -> anyhow::Result<u8> {
             .expect("a valid template")
             .progress_chars("=> "),
     );
+    // The bar draws only on a terminal; elsewhere (a log, a pipe) a line every 10 s says the
+    // work goes on, so a long diagnosis is never silent.
+    let terminal = std::io::IsTerminal::is_terminal(&std::io::stderr());
+    let started = std::time::Instant::now();
+    let last = std::sync::Mutex::new(started);
     let progress = |done: usize, total: usize, what: &str| {
         bar.set_length(total as u64);
         bar.set_position(done as u64);
         bar.set_message(what.to_string());
+        if !terminal {
+            let mut last = last.lock().unwrap_or_else(|p| p.into_inner());
+            if last.elapsed().as_secs_f64() >= 10.0 {
+                *last = std::time::Instant::now();
+                errln!("diagnose: {what} ({:.0} s)", started.elapsed().as_secs_f64());
+            }
+        }
     };
     let nuisances = Nuisances {
         offsets: match a.offsets {
