@@ -2,5 +2,6 @@
 
 mod communicated;
 mod crosscheck;
+mod damping;
 mod hypotheses;
 mod pots;
