@@ -5,8 +5,7 @@
 //! 20 Hz). Nothing in the diagnosis knows the system.
 
 use crate::support::{load, root};
-use patchboard_diagnose::{diagnose, synth, Catalogue, Diagnosis, Manifest, Options, SynthOptions, Verdict};
-use patchboard_engine::PotMode;
+use patchboard_diagnose::{synth, Diagnosis, Manifest, SynthOptions, Verdict};
 use std::path::PathBuf;
 
 fn dir() -> PathBuf {
@@ -23,20 +22,7 @@ fn recordings(hidden: Option<(&str, &str, f64)>, opts: SynthOptions) -> patchboa
 
 fn run(set: &patchboard_diagnose::RecordingSet) -> Diagnosis {
     let base = load(&dir().join("ideal.yaml"), &[], &[]);
-    let quiet = |_: usize, _: usize, _: &str| {};
-    let opts = Options {
-        catalogue: Catalogue::load(&dir().join("hypotheses")).unwrap_or_else(|d| panic!("{d}")),
-        pots: PotMode::Settings,
-        nuisances: Default::default(),
-        threshold: Options::THRESHOLD,
-        ambiguity: Options::AMBIGUITY,
-        minor: Options::MINOR,
-        pots_fitted: 3,
-        progress: &quiet,
-    };
-    let d = diagnose(&base, set, &opts).expect("diagnose");
-    println!("{}", patchboard_diagnose::report::verdict_text(&d, &base));
-    d
+    super::run_on(&base, set, &dir().join("hypotheses"), Default::default())
 }
 
 fn rig(seed: u64) -> SynthOptions {

@@ -65,9 +65,14 @@ pub fn run_diagnosis(set: &RecordingSet) -> Diagnosis {
 
 pub fn run_with(set: &RecordingSet, nuisances: Nuisances, patch: &str) -> Diagnosis {
     let base = load(&patches().join(patch), &[], &[]);
+    run_on(&base, set, &patches().join("hypotheses"), nuisances)
+}
+
+/// The diagnosis of `set` against `base` with the catalogue in `catalogue` and the defaults.
+pub fn run_on(base: &patchboard_patch::Patch, set: &RecordingSet, catalogue: &Path, nuisances: Nuisances) -> Diagnosis {
     let quiet = |_: usize, _: usize, _: &str| {};
     let opts = Options {
-        catalogue: Catalogue::load(&patches().join("hypotheses")).unwrap_or_else(|d| panic!("{d}")),
+        catalogue: Catalogue::load(catalogue).unwrap_or_else(|d| panic!("{d}")),
         pots: PotMode::Settings,
         nuisances,
         threshold: Options::THRESHOLD,
@@ -76,8 +81,8 @@ pub fn run_with(set: &RecordingSet, nuisances: Nuisances, patch: &str) -> Diagno
         pots_fitted: 3,
         progress: &quiet,
     };
-    let d = diagnose(&base, set, &opts).expect("diagnose");
-    println!("{}", patchboard_diagnose::report::verdict_text(&d, &base));
+    let d = diagnose(base, set, &opts).expect("diagnose");
+    println!("{}", patchboard_diagnose::report::verdict_text(&d, base));
     for r in d.ranking.iter().take(6) {
         println!("  {:<24} ΔBIC {:>10.1}  {:?}", r.hypothesis.id, r.delta_bic, r.fit.values);
     }

@@ -13,7 +13,7 @@ use patchboard_diagnose::{
 use patchboard_diagnose::{SynthError, SynthOptions};
 use patchboard_engine::{BuildOptions, Machine};
 use std::collections::BTreeMap;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 /// The files a diagnosis report holds: only a directory of these is replaced.
 fn report_file(name: &str) -> bool {
@@ -204,23 +204,6 @@ fn pairs(option: &str, items: &[String]) -> anyhow::Result<BTreeMap<String, f64>
     Ok(out)
 }
 
-/// `to` as seen from directory `from` (both absolute, resolved).
-fn relative_to(from: &Path, to: &Path) -> String {
-    let (ac, bc): (Vec<_>, Vec<_>) = (from.components().collect(), to.components().collect());
-    let common = ac.iter().zip(&bc).take_while(|(x, y)| x == y).count();
-    if common <= 1 {
-        return to.display().to_string(); // nothing shared but the root: the absolute path reads best
-    }
-    let mut p = PathBuf::new();
-    for _ in common..ac.len() {
-        p.push("..");
-    }
-    for c in &bc[common..] {
-        p.push(c);
-    }
-    p.display().to_string()
-}
-
 pub fn synth(a: &SynthArgs) -> anyhow::Result<u8> {
     let pa: PatchArgs = a.over.on(&a.patch);
     let patch = load_patch(&pa)?;
@@ -247,15 +230,7 @@ pub fn synth(a: &SynthArgs) -> anyhow::Result<u8> {
         Err(e) => return Err(e.into()),
     };
     // The set names its patch, relative to where it stands, so that `diagnose --data` finds it.
-    // Where the set really stands (an --out symlink is written where it points).
-    let out_abs = match a.out.canonicalize() {
-        Ok(p) => p,
-        Err(_) => {
-            let parent = a.out.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
-            parent.canonicalize()?.join(a.out.file_name().unwrap_or_default())
-        }
-    };
-    let rel = relative_to(&out_abs, &a.patch.canonicalize()?);
+    let rel = patchboard_patch::paths::relative_path(&a.out, &a.patch);
     outdir::write(&a.out, &set.files(Some(&rel)))?;
     outln!(
         "wrote {} runs to {} ({} Hz, channels {})",

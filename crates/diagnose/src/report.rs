@@ -7,6 +7,7 @@ use crate::fit::mean;
 use crate::recordings::{quote, RecordingSet};
 use crate::select::{Diagnosis, Finding, Verdict};
 use crate::symptoms::ChannelSymptoms;
+use patchboard_patch::paths::relative_path;
 use patchboard_patch::Patch;
 use serde_json::{json, Value};
 use std::fmt::Write as _;
@@ -429,47 +430,6 @@ pub fn markdown(d: &Diagnosis, set: &RecordingSet, sentences: &[String], patch: 
     s
 }
 
-/// `to` relative to `from_dir`, when both exist; else `to` as given.
-fn relative(from_dir: &Path, to: &Path) -> String {
-    let (Some(a), Ok(b)) = (resolved(from_dir), to.canonicalize()) else { return to.display().to_string() };
-    let (ac, bc): (Vec<_>, Vec<_>) = (a.components().collect(), b.components().collect());
-    let common = ac.iter().zip(&bc).take_while(|(x, y)| x == y).count();
-    let mut p = PathBuf::new();
-    for _ in common..ac.len() {
-        p.push("..");
-    }
-    for c in &bc[common..] {
-        p.push(c);
-    }
-    p.display().to_string()
-}
-
-/// `dir` resolved as `canonicalize` would, though it need not exist yet (the report's
-/// directory is made after the report is written): its nearest existing ancestor resolved,
-/// and the rest appended.
-fn resolved(dir: &Path) -> Option<PathBuf> {
-    let abs = std::path::absolute(dir).ok()?;
-    let mut rest = Vec::new();
-    let mut at = abs.as_path();
-    loop {
-        if let Ok(c) = at.canonicalize() {
-            let mut out = c;
-            for part in rest.iter().rev() {
-                match part {
-                    std::path::Component::ParentDir => {
-                        out.pop();
-                    }
-                    std::path::Component::CurDir => {}
-                    other => out.push(other.as_os_str()),
-                }
-            }
-            return Some(out);
-        }
-        rest.push(at.components().next_back()?);
-        at = at.parent()?;
-    }
-}
-
 /// The corrected patch (`extended.yaml`, relative to `out`, where it will stand) and the mod
 /// beside it that sets what no patch key can (`extended-settings.yaml`: pot dials and
 /// parameters), when there is any.
@@ -478,15 +438,15 @@ pub fn extended(d: &Diagnosis, src: &Sources, patch: &Patch, out: &Path) -> (Str
         "# Written by `patchboard diagnose`: the patch extended with the effects the recordings call for.\n",
     );
     let _ = writeln!(s, "patch: extended\ntitle: {}", quote(&format!("{} — extended by diagnose", src.title)));
-    let _ = writeln!(s, "base: {}", quote(&relative(out, &src.patch)));
-    let mut mods: Vec<String> = src.mods.iter().map(|m| quote(&relative(out, m))).collect();
+    let _ = writeln!(s, "base: {}", quote(&relative_path(out, &src.patch)));
+    let mut mods: Vec<String> = src.mods.iter().map(|m| quote(&relative_path(out, m))).collect();
     let mut settings = String::new();
     let mut parameters = String::new();
     let mut inputs = String::new();
     let mut k = 0;
     for h in &d.extended_hypotheses {
         if let Effect::Mod(m) = &h.effect {
-            mods.push(quote(&relative(out, &m.path)));
+            mods.push(quote(&relative_path(out, &m.path)));
         }
         for p in &h.params {
             let v = patchboard_engine::shortest(d.extended.values[k]);

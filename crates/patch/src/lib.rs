@@ -23,6 +23,7 @@ mod load;
 mod modfile;
 pub mod params;
 pub mod patch;
+pub mod paths;
 pub mod potcheck;
 pub mod signal;
 pub mod yaml;
