@@ -86,3 +86,27 @@ fn check_prints_the_compiled_order() {
     assert!(pos("sum_d") < pos("sq_d") && pos("sq_d") < pos("mul_q"), "valve flow in order");
     assert!(pos("int25") > pos("sum_acc"));
 }
+
+#[test]
+fn a_name_only_a_mod_declares_is_answered_with_that_mod() {
+    let mod_hint = "`a33` is declared by a mod: add `--mod patches/mods/fig10-viscous-damping.yaml`";
+    let cases: [&[&str]; 3] = [
+        &["run", "patches/fig4-baseline.yaml", "--set", "a33=0.1", "--t-end", "0.1"],
+        &["run", "patches/fig4-baseline.yaml", "--rep-op", "2", "--op-time", "0.1", "--step", "a33=0.1,0.2"],
+        &["sweep", "patches/fig4-baseline.yaml", "--vary", "a33=0:0.1:3", "--t-end", "0.1"],
+    ];
+    for args in cases {
+        let out = patchboard(args);
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {stderr}");
+        assert!(stderr.contains(mod_hint) && !stderr.contains("did you mean"), "{args:?}: {stderr}");
+    }
+    // A name stepped that nothing declares: no guess, and no word of a repetition (the name is
+    // wrong for all of them).
+    let out =
+        patchboard(&["run", "patches/fig4-baseline.yaml", "--rep-op", "2", "--op-time", "0.1", "--step", "zz=1,2"]);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{stderr}");
+    assert!(stderr.contains("`zz` is no run input, parameter or pot"), "{stderr}");
+    assert!(!stderr.contains("did you mean") && !stderr.contains("repetition"), "{stderr}");
+}

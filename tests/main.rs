@@ -4,6 +4,7 @@ mod cli;
 mod course;
 mod desk;
 mod diagnosis;
+mod docs;
 mod engine;
 mod errors;
 mod faults;

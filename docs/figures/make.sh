@@ -43,4 +43,8 @@ pb sweep patches/fig4-baseline.yaml --mod patches/mods/fig10-viscous-damping.yam
     --pen theta --pen theta_dot --pen p_l --out "$sweep" --plot $out/sweep-a33.png \
     --title "Figure 10: the search for the damping level — a33 from 0 to 0.12 on the baseline"
 cp "$sweep/summary.csv" $out/sweep-a33-summary.csv
+# The same family's θ̇ over the slew, each lane zoomed to the members' own range.
+pb sweep patches/fig4-baseline.yaml --mod patches/mods/fig10-viscous-damping.yaml --vary a33=0:0.12:7 \
+    --pen theta_dot --pen p_l --t-end 3 --zoom --plot $out/sweep-a33-zoom.png \
+    --title "Figure 10: the slew's first overshoot as a33 grows (lanes zoomed to the family)"
 rm -r "$sweep"

@@ -457,8 +457,7 @@ fn diagnose(
     let prepared = (|| Ok((pot_mode(pots)?, Nuisances { offsets: offsets_of(offsets)?, drift: drift_of(drift)? })))();
     let (mode, nuisances) = prepared.map_err(|f| raise(py, f))?;
     let done = py.detach(move || -> Result<Diagnosed, Fail> {
-        let mut set = RecordingSet::load(&data)?;
-        set.validate(&validate).map_err(bad)?;
+        let (mut set, mut problems) = RecordingSet::read(&data)?;
         let patch_path = match (patch, &set.manifest.patch) {
             (Some(p), _) => p,
             (None, Some(p)) => p.clone(),
@@ -471,10 +470,11 @@ fn diagnose(
         let p = load_patch(&patch_path, &mods, &sets)?;
         let catalogue_dir =
             catalogue.unwrap_or_else(|| patch_path.parent().unwrap_or(Path::new(".")).join("hypotheses"));
-        let catalogue = Catalogue::load(&catalogue_dir)?;
         let machine = build(&p, mode)?;
-        set.check(&machine)?;
-        set.check_plausible(&machine, p.run.dt.unwrap_or(5e-4))?;
+        problems.extend(set.problems(&machine, p.run.dt.unwrap_or(5e-4)));
+        problems.into_result(())?;
+        set.validate(&validate).map_err(bad)?;
+        let catalogue = Catalogue::load(&catalogue_dir)?;
 
         let report_progress = |done: usize, total: usize, what: &str| {
             if let Some(cb) = &progress {

@@ -124,6 +124,38 @@ fn bad_recording_sets_are_located_errors() {
     }
 }
 
+#[test]
+fn every_mistake_of_a_set_comes_back_at_once() {
+    // One run's CSV cannot be read, another names a column no pen records, a third reads a
+    // value no pen could: reading, checking against the patch and the plausibility check all
+    // report, together.
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let rows = |col: &str, spike: f64| -> String {
+        let body: String =
+            (0..40).map(|k| format!("{},{}\n", k as f64 * 0.1, if k == 20 { spike } else { k as f64 })).collect();
+        format!("t,{col}\n{body}")
+    };
+    write(d, "bad.csv", &format!("{}0.05,3\n", rows("theta", 1.0)));
+    write(d, "odd.csv", &rows("speed", 1.0));
+    write(d, "big.csv", &rows("theta", 1e20));
+    let run = |n: &str| format!("  - {{name: {n}, file: {n}.csv, inputs: {{speed_ratio: 1.0, theta0: 35}}}}\n");
+    write(d, "recordings.yaml", &format!("runs:\n{}{}{}", run("bad"), run("odd"), run("big")));
+    let (set, mut problems) = RecordingSet::read(d).unwrap();
+    let patch = crate::support::load(&patches().join("fig4-baseline.yaml"), &[], &[]);
+    let m = patchboard_engine::Machine::build(&patch, &Default::default()).unwrap();
+    problems.extend(set.problems(&m, 5e-4));
+    let text = problems.to_string();
+    for expected in [
+        "bad.csv:42:1: time goes back",
+        "odd.csv:1:1: `speed` is no pen",
+        "big.csv:22:1: `theta` reads 1e20",
+        "3 errors",
+    ] {
+        assert!(text.contains(expected), "{expected:?} is missing from\n{text}");
+    }
+}
+
 /// A malformed hypothesis mod is a located error when the catalogue is loaded.
 #[test]
 fn a_malformed_hypothesis_is_a_located_error() {

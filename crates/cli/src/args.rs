@@ -226,6 +226,10 @@ pub struct SweepArgs {
     /// Draw one lane per pen, one curve per member (`.png` or `.svg`).
     #[arg(long, value_name = "FILE")]
     pub plot: Option<PathBuf>,
+    /// Draw each lane over the family's own range rather than its pen's full scale (to tell
+    /// apart members that lie close together).
+    #[arg(long)]
+    pub zoom: bool,
     /// Write one CSV per member, summary.csv and summary.json here (made as needed).
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,

@@ -127,7 +127,9 @@ fn run(a: &RunArgs) -> anyhow::Result<u8> {
             }
             machine.rep_op(&cfg, &rep).map_err(|e| {
                 match e {
-                    patchboard_engine::RepOpError::Setting(..) => errln!("{e}"),
+                    patchboard_engine::RepOpError::Setting(..) | patchboard_engine::RepOpError::Unknown(_) => {
+                        errln!("{e}")
+                    }
                     _ => errln!("error: {e}"),
                 }
                 Exit(if matches!(e, patchboard_engine::RepOpError::Run(..)) { 1 } else { 2 })

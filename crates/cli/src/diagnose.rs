@@ -42,8 +42,7 @@ pub fn diagnose(a: &DiagnoseArgs) -> anyhow::Result<u8> {
     if let Some(n) = a.jobs {
         rayon::ThreadPoolBuilder::new().num_threads(n).build_global().context("cannot set the number of jobs")?;
     }
-    let mut set = RecordingSet::load(&a.data).map_err(bad)?;
-    set.validate(&a.validate).map_err(bad_message)?;
+    let (mut set, mut problems) = RecordingSet::read(&a.data).map_err(bad)?;
     let patch_path = match (&a.patch, &set.manifest.patch) {
         (Some(p), _) => p.clone(),
         (None, Some(p)) => p.clone(),
@@ -57,12 +56,13 @@ pub fn diagnose(a: &DiagnoseArgs) -> anyhow::Result<u8> {
     let patch = load_patch(&a.over.on(&patch_path))?;
     let catalogue_dir =
         a.catalogue.clone().unwrap_or_else(|| patch_path.parent().unwrap_or(Path::new(".")).join("hypotheses"));
-    let catalogue = Catalogue::load(&catalogue_dir).map_err(bad)?;
     outdir::check(&a.out, &report_file, "a diagnosis report").map_err(bad_message)?;
     let machine = Machine::build(&patch, &BuildOptions { pots: pot_mode(a.over.pots), ..BuildOptions::default() })
         .map_err(bad)?;
-    set.check(&machine).map_err(bad)?;
-    set.check_plausible(&machine, patch.run.dt.unwrap_or(5e-4)).map_err(bad)?;
+    problems.extend(set.problems(&machine, patch.run.dt.unwrap_or(5e-4)));
+    problems.into_result(()).map_err(bad)?;
+    set.validate(&a.validate).map_err(bad_message)?;
+    let catalogue = Catalogue::load(&catalogue_dir).map_err(bad)?;
 
     let bar = ProgressBar::new(1);
     bar.set_style(
@@ -243,7 +243,7 @@ pub fn synth(a: &SynthArgs) -> anyhow::Result<u8> {
 /// `patchboard calibrate`: the patch's calibration against a recording set, printed, and the
 /// calibrated patch written.
 pub fn calibrate(a: &CalibrateArgs) -> anyhow::Result<u8> {
-    let set = RecordingSet::load(&a.data).map_err(bad)?;
+    let (set, mut problems) = RecordingSet::read(&a.data).map_err(bad)?;
     let Some(patch_path) = a.patch.clone().or_else(|| set.manifest.patch.clone()) else {
         return Err(bad_message(format!(
             "{}: the manifest names no `patch:` and no --patch is given",
@@ -253,7 +253,8 @@ pub fn calibrate(a: &CalibrateArgs) -> anyhow::Result<u8> {
     let patch = load_patch(&a.over.on(&patch_path))?;
     let machine = Machine::build(&patch, &BuildOptions { pots: pot_mode(a.over.pots), ..BuildOptions::default() })
         .map_err(bad)?;
-    set.check(&machine).map_err(bad)?;
+    problems.extend(set.problems(&machine, patch.run.dt.unwrap_or(5e-4)));
+    problems.into_result(()).map_err(bad)?;
     let mut outs = crate::output::Outputs::new().reads(&patch_path);
     outs.file(&a.out, "--out")?;
     let Some(c) = patchboard_diagnose::calibration::calibrate_set(&patch, &set, pot_mode(a.over.pots))

@@ -14,7 +14,8 @@ use crate::Exit;
 use anyhow::Context;
 use patchboard_engine::recorder::sample_time;
 use patchboard_engine::{shortest, Machine, Run};
-use patchboard_patch::{closest, InputValue};
+use patchboard_patch::hint::unknown_name_help;
+use patchboard_patch::InputValue;
 use patchboard_plot::{Chart, Lane, Trace};
 use rayon::prelude::*;
 use serde_json::{json, Value};
@@ -286,7 +287,7 @@ pub fn sweep(a: &SweepArgs) -> anyhow::Result<u8> {
     }
     if let Some(path) = &a.plot {
         let title = a.title.clone().unwrap_or_else(|| format!("{}: {} swept", describe(&patch), names.join(" × ")));
-        let (chart, (w, h)) = (chart(&members, &pens, title), charts::lanes_size(pens.len()));
+        let (chart, (w, h)) = (chart(&members, &pens, title, a.zoom), charts::lanes_size(pens.len()));
         charts::write(path, |f| chart.render(f, w, h))?;
         outln!("wrote {}", path.display());
     }
@@ -341,8 +342,8 @@ fn check_names(machine: &Machine, varies: &[Vary], sets: &[String]) -> anyhow::R
     let known = machine.knob_names();
     for v in varies {
         if machine.knob(&v.name).is_none() {
-            let hint = match closest(&v.name, known.iter().map(String::as_str)) {
-                Some(s) => format!("did you mean `{s}`?"),
+            let hint = match unknown_name_help(&machine.patch().file, &v.name, known.iter().map(String::as_str)) {
+                Some(s) => s,
                 None => format!("the names it takes are {}", known.join(", ")),
             };
             errln!(
@@ -502,25 +503,38 @@ fn summary_json(title: &str, varies: &[Vary], members: &[Member]) -> Value {
     })
 }
 
-/// One lane per pen in physical units, one trace per member (inks in turn, dashed after the
-/// eighth).
-fn chart(members: &[Member], pens: &[String], title: String) -> Chart {
+/// One lane per pen in physical units, one trace per member: shaded in order of the first
+/// varied value (dark blue lowest, orange highest), dashed in turn along a second; each lane at
+/// its pen's full scale, or zoomed to the family's own range.
+fn chart(members: &[Member], pens: &[String], title: String, zoom: bool) -> Chart {
     let first = &members[0].run.recording;
+    let order = |d: usize| -> Vec<f64> {
+        let mut v: Vec<f64> = members.iter().filter_map(|m| m.values.get(d).copied()).collect();
+        v.sort_by(f64::total_cmp);
+        v.dedup();
+        v
+    };
+    let (firsts, seconds) = (order(0), order(1));
+    let place = |m: &Member| {
+        let rank = firsts.iter().position(|&v| Some(&v) == m.values.first()).unwrap_or(0);
+        rank as f64 / (firsts.len().max(2) - 1) as f64
+    };
+    let dashed = |m: &Member| seconds.iter().position(|&v| Some(&v) == m.values.get(1)).is_some_and(|i| i % 2 == 1);
     let lanes = pens
         .iter()
         .filter_map(|pen| {
             let p = &first.pens[first.pen(pen)?];
             let traces = members
                 .iter()
-                .enumerate()
-                .filter_map(|(k, m)| {
+                .filter_map(|m| {
                     let rec = &m.run.recording;
-                    let t = Trace::new(m.label.clone(), rec.t.clone(), rec.physical(rec.pen(pen)?)).ink(k);
-                    Some(if (8..16).contains(&k) { t.dashed() } else { t })
+                    let t = Trace::new(m.label.clone(), rec.t.clone(), rec.physical(rec.pen(pen)?)).shade(place(m));
+                    Some(if dashed(m) { t.dashed() } else { t })
                 })
                 .collect();
             let fs = p.full_scale.abs();
-            Some(Lane::new(format!("{}  [{}]", p.label, p.unit), traces).range(-fs, fs).marks(vec![0.0]))
+            let lane = Lane::new(format!("{}  [{}]", p.label, p.unit), traces).marks(vec![0.0]);
+            Some(if zoom { lane } else { lane.range(-fs, fs) })
         })
         .collect();
     Chart { title, lanes }

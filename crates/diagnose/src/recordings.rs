@@ -106,6 +106,14 @@ impl RecordingSet {
 
     /// Reads the manifest and every CSV; every mistake comes back at once.
     pub fn load(dir: &Path) -> Result<RecordingSet, Diagnostics> {
+        let (set, diags) = Self::read(dir)?;
+        diags.into_result(set)
+    }
+
+    /// Reads the manifest and every CSV it can: the set of the runs read, with the mistakes of
+    /// the others (to report with those [`RecordingSet::problems`] finds). A manifest that
+    /// cannot be read is an error of its own.
+    pub fn read(dir: &Path) -> Result<(RecordingSet, Diagnostics), Diagnostics> {
         let manifest = Manifest::load(&dir.join("recordings.yaml"))?;
         let mut diags = Diagnostics::default();
         let mut runs = Vec::new();
@@ -138,7 +146,19 @@ impl RecordingSet {
                 Err(d) => diags.extend(d),
             }
         }
-        diags.into_result(RecordingSet { dir: dir.to_path_buf(), manifest, runs })
+        Ok((RecordingSet { dir: dir.to_path_buf(), manifest, runs }, diags))
+    }
+
+    /// Every mistake of the set against the machine that is to explain it, at once: what
+    /// [`RecordingSet::check`] and [`RecordingSet::check_plausible`] find.
+    pub fn problems(&self, machine: &Machine, dt: f64) -> Diagnostics {
+        let mut diags = Diagnostics::default();
+        for found in [self.check(machine), self.check_plausible(machine, dt)] {
+            if let Err(d) = found {
+                diags.extend(d);
+            }
+        }
+        diags
     }
 
     /// Checks the set against the machine that is to explain it: every column a pen (in the

@@ -25,6 +25,8 @@ pub struct RepOp {
 #[derive(Debug)]
 pub enum RepOpError {
     Config(String),
+    /// A name stepped is none the machine takes (the same for every repetition).
+    Unknown(Diagnostics),
     /// A stepped value was refused (which repetition, why).
     Setting(usize, Diagnostics),
     Run(usize, RunError),
@@ -34,7 +36,8 @@ impl fmt::Display for RepOpError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             RepOpError::Config(m) => write!(f, "bad repetitive operation: {m}"),
-            RepOpError::Setting(k, d) => write!(f, "{d}\n  (the values stepped for repetition {k})"),
+            RepOpError::Unknown(d) => write!(f, "{d}"),
+            RepOpError::Setting(k, d) => write!(f, "repetition {k}: a value stepped was refused\n{d}"),
             RepOpError::Run(k, e) => write!(f, "repetition {k}: {e}"),
         }
     }
@@ -60,6 +63,12 @@ impl Machine {
                     rep.repetitions
                 )));
             }
+        }
+        let unknown: Vec<&str> = rep.steps.iter().map(|(n, _)| n.as_str()).filter(|n| self.knob(n).is_none()).collect();
+        if !unknown.is_empty() {
+            let mut probe = self.clone();
+            let tried = probe.set_many(unknown.into_iter().map(|n| (n, InputValue::Number(0.0))));
+            return Err(RepOpError::Unknown(tried.err().unwrap_or_default()));
         }
         let cfg = RunConfig { t_end: rep.op_time, ..cfg.clone() };
         cfg.validate().map_err(|e| RepOpError::Config(e.to_string()))?;

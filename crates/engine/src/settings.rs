@@ -23,7 +23,8 @@
 use crate::build::Ctx;
 use crate::components::{Term, KINDS};
 use crate::machine::{link_feedback_pots, lower, Machine};
-use patchboard_patch::{closest, Diagnostic, Diagnostics, InputValue, Location, RunInput, Scope};
+use patchboard_patch::hint::unknown_name_help;
+use patchboard_patch::{Diagnostic, Diagnostics, InputValue, Location, RunInput, Scope};
 use std::collections::BTreeSet;
 
 /// What a settable name is.
@@ -87,8 +88,8 @@ impl Machine {
                         here(),
                         format!("`{name}` is no run input, parameter or pot of patch `{}`", plan.patch.name),
                     );
-                    d = match closest(name, names.iter().map(String::as_str)) {
-                        Some(s) => d.help(format!("did you mean `{s}`?")),
+                    d = match unknown_name_help(&plan.patch.file, name, names.iter().map(String::as_str)) {
+                        Some(s) => d.help(s),
                         None => {
                             d.help("`patchboard check PATCH` lists the components; the patch file lists its inputs")
                         }

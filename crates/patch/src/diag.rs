@@ -166,7 +166,7 @@ pub fn closest<'a>(name: &str, known: impl IntoIterator<Item = &'a str>) -> Opti
     known
         .into_iter()
         .map(|k| (edit_distance(name, k), k))
-        .filter(|(d, _)| *d <= limit)
+        .filter(|(d, k)| *d <= limit && *d < name.chars().count().min(k.chars().count()))
         .min_by_key(|(d, k)| (*d, k.len()))
         .map(|(_, k)| k)
 }
@@ -198,6 +198,8 @@ mod tests {
         assert_eq!(closest("int52", known), Some("int25"));
         assert_eq!(closest("int26", known), Some("int25"));
         assert_eq!(closest("theta", known), None);
+        assert_eq!(closest("zz", ["A"]), None, "a name wholly replaced is no typo");
+        assert_eq!(closest("a33", ["A"]), None);
     }
 
     #[test]

@@ -18,6 +18,7 @@
 pub mod diag;
 pub mod expr;
 pub mod fields;
+pub mod hint;
 pub mod input;
 mod load;
 mod modfile;

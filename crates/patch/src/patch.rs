@@ -4,7 +4,7 @@
 //! component is its kind plus its located fields, which the engine interprets. Loading a patch
 //! also loads its parameter file, its `base` patch and its `mods`, in that order.
 
-use crate::diag::{closest, Diagnostic, Diagnostics, Location};
+use crate::diag::{Diagnostic, Diagnostics, Location};
 use crate::fields::{check_keys, expect_map, number, text};
 use crate::params::{Parameter, Parameters};
 use crate::signal::TimeFunction;
@@ -278,7 +278,9 @@ impl Patch {
             return Ok(());
         }
         let names = self.names();
-        let hint = closest(name, names.iter().copied()).map(|s| format!("; did you mean `{s}`?")).unwrap_or_default();
+        let hint = crate::hint::unknown_name_help(&self.file, name, names.iter().copied())
+            .map(|s| format!("; {s}"))
+            .unwrap_or_default();
         Err(format!("`{name}` is neither a run input nor a parameter of patch `{}`{hint}", self.name))
     }
 

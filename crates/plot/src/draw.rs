@@ -9,6 +9,7 @@ use plotters::coord::{CoordTranslate, Shift};
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 use plotters::style::FontStyle;
+use std::collections::BTreeSet;
 use std::sync::Once;
 
 pub(crate) const PAPER: RGBColor = RGBColor(252, 250, 242);
@@ -162,7 +163,54 @@ pub(crate) fn titled<DB: DrawingBackend>(
 }
 
 fn ink(trace: &Trace, k: usize) -> RGBColor {
-    INKS[trace.ink.unwrap_or(k) % INKS.len()]
+    match trace.shade {
+        Some(at) => shade(at),
+        None => INKS[trace.ink.unwrap_or(k) % INKS.len()],
+    }
+}
+
+/// An ordered colour map from dark blue through violet and red to orange (matplotlib's
+/// plasma, stopped short of its yellow, which would not show on the paper).
+pub(crate) fn shade(at: f64) -> RGBColor {
+    const STOPS: [(f64, f64, f64); 5] =
+        [(13.0, 8.0, 135.0), (106.0, 0.0, 168.0), (177.0, 42.0, 144.0), (225.0, 100.0, 98.0), (245.0, 147.0, 52.0)];
+    let x = at.clamp(0.0, 1.0) * (STOPS.len() - 1) as f64;
+    let i = (x.floor() as usize).min(STOPS.len() - 2);
+    let f = x - i as f64;
+    let mix = |a: f64, b: f64| (a + (b - a) * f).round() as u8;
+    let (a, b) = (STOPS[i], STOPS[i + 1]);
+    RGBColor(mix(a.0, b.0), mix(a.1, b.1), mix(a.2, b.2))
+}
+
+/// Which traces to draw dashed, lane by lane: those dashed, and every trace (by its label, in
+/// every lane, so the legend holds) that in some lane lies on one drawn before it, within a
+/// pen's width over most of the run: the trace beneath then shows through the gaps.
+fn dashes(chart: &Chart) -> Vec<Vec<bool>> {
+    let mut on_another: BTreeSet<&str> = BTreeSet::new();
+    for lane in &chart.lanes {
+        let (lo, hi) = lane.paper();
+        let width = 0.008 * (hi - lo);
+        for (k, t) in lane.traces.iter().enumerate() {
+            let below = lane.traces[..k].iter().filter(|u| !u.dashed && !on_another.contains(u.label.as_str()));
+            if !t.dashed && below.clone().any(|u| lies_on(t, u, width)) {
+                on_another.insert(&t.label);
+            }
+        }
+    }
+    chart
+        .lanes
+        .iter()
+        .map(|l| l.traces.iter().map(|t| t.dashed || on_another.contains(t.label.as_str())).collect())
+        .collect()
+}
+
+/// Whether `a` lies on `b`: the same instants, and within `width` at four samples in five.
+fn lies_on(a: &Trace, b: &Trace, width: f64) -> bool {
+    if a.t.is_empty() || a.t != b.t || a.y.len() != b.y.len() {
+        return false;
+    }
+    let close = a.y.iter().zip(&b.y).filter(|(x, y)| (*x - *y).abs() <= width).count();
+    5 * close >= 4 * a.y.len()
 }
 
 /// Whether a lane prints a legend: several traces, or a chart of one lane; not a lane whose
@@ -199,6 +247,7 @@ impl Figure for Chart {
             .collect();
         let legend_w = if labels.is_empty() { 0 } else { legend_width(&root, &labels, w * 3 / 10) };
         let lanes = root.split_evenly((self.lanes.len().max(1), 1));
+        let dashed = dashes(self);
         for (i, (lane, area)) in self.lanes.iter().zip(lanes.iter()).enumerate() {
             let last = i + 1 == self.lanes.len();
             let (plot_area, legend_area) = area.split_horizontally(w - legend_w);
@@ -226,9 +275,10 @@ impl Figure for Chart {
             for &m in lane.marks.iter().filter(|m| (lo..=hi).contains(*m)) {
                 chart.draw_series(LineSeries::new([(t0, m), (t1, m)], MARK.stroke_width(1))).map_err(err)?;
             }
+            let dashed = &dashed[i];
             for (k, trace) in lane.traces.iter().enumerate() {
                 let points: Vec<(f64, f64)> = trace.t.iter().copied().zip(trace.y.iter().copied()).collect();
-                pen(&mut chart, &points, (t0, t1), (lo, hi), ink(trace, k), trace.dashed)?;
+                pen(&mut chart, &points, (t0, t1), (lo, hi), ink(trace, k), dashed[k])?;
             }
             if legend_w > 0 && shows_legend(self, i) {
                 let entries: Vec<Entry> = lane
@@ -237,7 +287,7 @@ impl Figure for Chart {
                     .enumerate()
                     .map(|(k, t)| Entry {
                         ink: ink(t, k),
-                        dashed: t.dashed,
+                        dashed: dashed[k],
                         lines: wrap(&legend_area, &t.label, legend_w - LEGEND_SAMPLE as u32 - 16),
                     })
                     .collect();
@@ -266,5 +316,40 @@ pub(crate) fn format_tick(v: f64) -> String {
         } else {
             s.to_string()
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_trace_on_one_drawn_before_it_is_dashed_in_every_lane_and_one_apart_is_not() {
+        let t: Vec<f64> = (0..50).map(f64::from).collect();
+        let y: Vec<f64> = t.iter().map(|t| (t * 0.2).sin()).collect();
+        let near: Vec<f64> = y.iter().map(|y| y + 0.01).collect();
+        let apart: Vec<f64> = y.iter().map(|y| y + 0.2).collect();
+        let traces = |second: &[f64]| {
+            vec![
+                Trace::new("a", t.clone(), y.clone()),
+                Trace::new("on a", t.clone(), second.to_vec()),
+                Trace::new("apart", t.clone(), apart.clone()),
+                Trace::new("dashed", t.clone(), y.clone()).dashed(),
+            ]
+        };
+        // In the second lane "on a" parts from "a": it is dashed there too, as the legend says.
+        let chart =
+            Chart { title: "c".into(), lanes: vec![Lane::new("1", traces(&near)), Lane::new("2", traces(&apart))] };
+        assert_eq!(dashes(&chart), [[false, true, false, true], [false, true, false, true]]);
+    }
+
+    #[test]
+    fn the_ordered_map_runs_from_dark_blue_to_orange_and_never_to_the_papers_light() {
+        assert_eq!(shade(0.0), RGBColor(13, 8, 135));
+        assert_eq!(shade(1.0), RGBColor(245, 147, 52));
+        let lightness = |c: RGBColor| u32::from(c.0) + u32::from(c.1) + u32::from(c.2);
+        let steps: Vec<u32> = (0..=20).map(|i| lightness(shade(f64::from(i) / 20.0))).collect();
+        assert!(steps.windows(2).all(|w| w[1] >= w[0]), "lightness rises with the value: {steps:?}");
+        assert!(steps.iter().all(|&l| l < lightness(PAPER) * 3 / 4));
     }
 }

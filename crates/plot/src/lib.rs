@@ -62,12 +62,15 @@ pub struct Trace {
     pub y: Vec<f64>,
     /// Index into the recorder's inks; `None` takes the trace's position on its lane.
     pub ink: Option<usize>,
+    /// A place, 0 to 1, on an ordered colour map (dark blue to orange), used instead of the
+    /// inks for a family whose order matters (a sweep's members).
+    pub shade: Option<f64>,
     pub dashed: bool,
 }
 
 impl Trace {
     pub fn new(label: impl Into<String>, t: Vec<f64>, y: Vec<f64>) -> Self {
-        Trace { label: label.into(), t, y, ink: None, dashed: false }
+        Trace { label: label.into(), t, y, ink: None, shade: None, dashed: false }
     }
     pub fn ink(mut self, ink: usize) -> Self {
         self.ink = Some(ink);
@@ -75,6 +78,10 @@ impl Trace {
     }
     pub fn dashed(mut self) -> Self {
         self.dashed = true;
+        self
+    }
+    pub fn shade(mut self, at: f64) -> Self {
+        self.shade = Some(at.clamp(0.0, 1.0));
         self
     }
 }

@@ -7,6 +7,10 @@ use crate::render::{self, Figure, Format};
 use crate::PlotError;
 use plotters::coord::Shift;
 use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
+
+/// Room above a plot for its y axis's name.
+const Y_NAME_ROOM: u32 = 30;
 
 /// One pen pair: y against x, sample by sample.
 #[derive(Debug, Clone, PartialEq)]
@@ -24,7 +28,7 @@ impl XyTrace {
     }
 }
 
-/// One square of X–Y paper: its axes named, with optional declared ranges (a pen's full
+/// One square of X–Y paper: its axes named (x below, y above the axis), with optional declared ranges (a pen's full
 /// scale), which follow the lanes' rule (kept, widened to the data, from 0 when one-signed).
 #[derive(Debug, Clone, PartialEq)]
 pub struct XyPlot {
@@ -95,9 +99,11 @@ impl Figure for XyChart {
             let (y0, y1) = paper((y0, y1), plot.y_range.is_some());
             let legend_h = if plot.traces.len() > 1 { 20 * plot.traces.len() as u32 + 8 } else { 0 };
             let (h_area, legend_area) = area.split_vertically(area.dim_in_pixel().1 - legend_h);
+            // The y axis is named above its top, written level: the embedded font draws no
+            // rotated text, and a recorder's paper is labelled so.
             let mut chart = ChartBuilder::on(&h_area)
-                .caption(format!("{} against {}", plot.y_label, plot.x_label), ("sans-serif", 15).into_font())
                 .margin(10)
+                .margin_top(Y_NAME_ROOM)
                 .margin_right(24)
                 .x_label_area_size(46)
                 .y_label_area_size(70)
@@ -117,6 +123,10 @@ impl Figure for XyChart {
                 .y_label_formatter(&|v| format_tick(*v))
                 .draw()
                 .map_err(err)?;
+            let (xs, ys) = chart.plotting_area().get_pixel_range();
+            let (ax, ay) = h_area.get_base_pixel();
+            let name = ("sans-serif", 14).into_font().color(&INK_TEXT).pos(Pos::new(HPos::Left, VPos::Bottom));
+            h_area.draw(&Text::new(plot.y_label.clone(), (xs.start - ax - 8, ys.start - ay - 6), name)).map_err(err)?;
             let mut entries = Vec::new();
             for (k, t) in plot.traces.iter().enumerate() {
                 let ink = INKS[t.ink.unwrap_or(k) % INKS.len()];

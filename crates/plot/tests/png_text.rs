@@ -273,7 +273,7 @@ fn combining_marks_are_inked_over_their_letters_in_every_kind_of_figure() {
         assert_mark_over_base("lanes legend", label, &|l| lanes_chart("chart", "lane", l));
         assert_mark_over_base("overlay legend", label, &|l| overlay_chart(l));
         assert_mark_over_base("xy title", label, &|l| xy(l, "y", "run"));
-        assert_mark_over_base("xy caption", label, &|l| xy("xy", l, "run"));
+        assert_mark_over_base("xy y axis", label, &|l| xy("xy", l, "run"));
         assert_mark_over_base("xy legend", label, &|l| xy("xy", "y", l));
         assert_mark_over_base("bars label", label, &|l| render_ranking(&ranking(&["a", l, "b"])));
         assert_mark_over_base("bars title", label, &|l| {
