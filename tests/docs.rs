@@ -65,6 +65,13 @@ fn words(command: &str) -> Vec<String> {
     out
 }
 
+/// The exit codes a documented command may end with: 0, or what it is shown for — 1 (a check
+/// that found something: `check --run` with an overload) and 3 (halted on overload) — but never
+/// 2, a command the program refuses as written.
+fn accepts(code: Option<i32>) -> bool {
+    matches!(code, Some(0 | 1 | 3))
+}
+
 /// Runs the commands of a block from the repository root, every path an option writes to
 /// (`--out`, `--csv`, `--plot`, …) moved into `scratch`, and returns their standard output
 /// with the scratch paths written back as the docs wrote them.
@@ -88,7 +95,7 @@ fn run_block(commands: &[Vec<String>], scratch: &Path) -> String {
             real.push(moved.get(a).map_or_else(|| a.clone(), |p| p.display().to_string()));
         }
         let out = Command::new(env!("CARGO_BIN_EXE_patchboard")).args(&real).current_dir(root()).output().unwrap();
-        assert!(out.status.success(), "{words:?} failed:\n{}", String::from_utf8_lossy(&out.stderr));
+        assert!(accepts(out.status.code()), "{words:?} failed:\n{}", String::from_utf8_lossy(&out.stderr));
         stdout.push_str(&String::from_utf8_lossy(&out.stdout));
     }
     for (doc, real) in &moved {
@@ -258,4 +265,30 @@ fn the_sweep_table_of_figures_md_is_what_the_sweep_measures() {
         ];
         assert_eq!(r[1..], measured, "docs/figures.md's row for a33 = {}", r[0]);
     }
+}
+
+#[test]
+fn every_command_of_the_readme_runs_as_written() {
+    // Each `patchboard` command of the README's blocks, outputs moved to a scratch directory and
+    // an optional `[--flag]` taken; `bash` scripts are left to CI's own run of them (they build
+    // the release binary).
+    let text = std::fs::read_to_string(root().join("README.md")).unwrap();
+    let scratch = tempfile::tempdir().unwrap();
+    let mut ran = 0;
+    for block in blocks(&text).iter().filter(|b| b.lang == "sh") {
+        let cmds: Vec<Vec<String>> = commands(block)
+            .into_iter()
+            .filter(|w| {
+                w.first().map(String::as_str) == Some("patchboard") || w.get(1).map(String::as_str) == Some("run")
+            })
+            .map(|w| w.into_iter().map(|a| a.trim_matches(|c| c == '[' || c == ']').to_string()).collect())
+            .collect();
+        if !cmds.is_empty() {
+            let dir = scratch.path().join(block.line.to_string());
+            std::fs::create_dir_all(&dir).unwrap();
+            run_block(&cmds, &dir);
+            ran += cmds.len();
+        }
+    }
+    assert!(ran >= 20, "only {ran} README commands found");
 }

@@ -1,5 +1,6 @@
 //! patchboard's tests: the examples of what it does.
 
+mod architecture;
 mod cli;
 mod course;
 mod desk;

@@ -38,10 +38,10 @@ fn check(a: &CheckArgs) -> anyhow::Result<u8> {
     let machine = build_machine(&patch, &a.patch, &dials)?;
     if !a.json {
         outln!(
-            "{}: {} components, {} integrators — ok; one evaluation computes {} blocks (pots and unit inverters folded into gains)",
+            "{}: {} components, {} — ok; one evaluation computes {} blocks (pots and unit inverters folded into gains)",
             describe(&patch),
             machine.component_count(),
-            machine.program().state_count(),
+            integrators(machine.program().state_count()),
             machine.program().op_count()
         );
         outln!("evaluation order (integrators are states, updated last):");
@@ -221,10 +221,7 @@ fn summary(patch: &Patch, machine: &Machine, cfg: &RunConfig, r: &Run) {
     outln!(
         "  {} components, {}; {} of problem time by {} ({}), {} steps{}, {} mode changes located",
         machine.component_count(),
-        match machine.program().state_count() {
-            1 => "1 integrator".to_string(),
-            n => format!("{n} integrators"),
-        },
+        integrators(machine.program().state_count()),
         format_args!("{:.3} s", r.simulated),
         cfg.method,
         match cfg.method {
@@ -361,4 +358,13 @@ fn replay(patch: &mut Patch, dir: &std::path::Path, name: &str) -> anyhow::Resul
         }
     }
     Ok(run.t.clone())
+}
+
+/// "1 integrator", "4 integrators".
+fn integrators(n: usize) -> String {
+    if n == 1 {
+        "1 integrator".into()
+    } else {
+        format!("{n} integrators")
+    }
 }

@@ -10,67 +10,13 @@
 //! beyond a recalibration. Calibration parameters stand after a model's hypothesis parameters
 //! in its parameter vector.
 
-use crate::catalogue::Param;
-use crate::fit::{fit, Context, Fit};
+use crate::fit::{fit, Fit};
 use crate::model::{Model, SimError};
+use crate::nuisance::Context;
 use nalgebra::DMatrix;
-use patchboard_patch::{InputValue, Patch};
+use patchboard_patch::Patch;
 
-/// One calibration parameter: the input it sets, for which run (per-run), and its prior.
-#[derive(Debug, Clone, PartialEq)]
-pub struct CalParam {
-    pub param: Param,
-    /// `Some(run)` for a per-run parameter: it sets the input for that run alone.
-    pub run: Option<String>,
-    /// (nominal, sd) when the patch declares the constant's uncertainty.
-    pub prior: Option<(f64, f64)>,
-}
-
-/// Every calibration parameter of a patch, for the runs of a set.
-#[derive(Debug, Clone, Default, PartialEq)]
-pub struct Calibration {
-    pub params: Vec<CalParam>,
-}
-
-impl Calibration {
-    /// The patch's calibrated inputs: the shared ones, then each per-run one for each run.
-    pub fn of(patch: &Patch, runs: &[String]) -> Calibration {
-        let mut params = Vec::new();
-        let declared = patch.inputs.iter().filter_map(|i| Some((i, i.calibrate?, i.range?)));
-        for per_run in [false, true] {
-            for (i, c, (lo, hi)) in declared.clone().filter(|(_, c, _)| c.per_run == per_run) {
-                let InputValue::Number(nominal) = i.value else { continue };
-                let base = Param {
-                    symbol: i.symbol.clone().unwrap_or_else(|| i.name.clone()),
-                    input: i.name.clone(),
-                    unit: i.unit.clone().unwrap_or_default(),
-                    lo,
-                    hi,
-                    neutral: nominal,
-                };
-                let prior = c.sd.map(|sd| (nominal, sd));
-                if per_run {
-                    for r in runs {
-                        let param = Param { symbol: format!("{}[{r}]", base.symbol), ..base.clone() };
-                        params.push(CalParam { param, run: Some(r.clone()), prior });
-                    }
-                } else {
-                    params.push(CalParam { param: base, run: None, prior });
-                }
-            }
-        }
-        Calibration { params }
-    }
-
-    pub fn is_empty(&self) -> bool {
-        self.params.is_empty()
-    }
-
-    /// The nominal values: the patch's defaults.
-    pub fn nominal(&self) -> Vec<f64> {
-        self.params.iter().map(|c| c.param.neutral).collect()
-    }
-}
+pub use crate::uncertain::{CalParam, Calibration};
 
 /// What the calibration found: each parameter with its 95 % interval, the correlations, and
 /// the pairs the recordings cannot tell apart.
@@ -152,7 +98,7 @@ impl Calibrated {
     /// its interval, and the pairs the recordings cannot tell apart.
     pub fn markdown(&self) -> String {
         use std::fmt::Write as _;
-        let sig = crate::report::sig;
+        let sig = crate::numbers::sig;
         let mut s = format!(
             "\n## Calibration\n\nThe patch's uncertain constants and unknown initial states, fitted jointly from {} starts (Levenberg–Marquardt); every hypothesis was then fitted with them, so an effect is what it adds beyond a recalibration.\n\n| parameter | nominal | calibrated | 95 % | unit |\n|---|---|---|---|---|\n",
             self.starts

@@ -2,9 +2,9 @@
 //! patch and the extended patch with the residuals beneath; the ranking; the two predictions
 //! of the separating experiment.
 
-use crate::model::Prediction;
+use crate::diagnosis::Diagnosis;
+use crate::reading::Prediction;
 use crate::recordings::RecordingSet;
-use crate::select::Diagnosis;
 use patchboard_plot::{Bars, Chart, Format, Lane, PlotError, Trace};
 use std::collections::BTreeMap;
 

@@ -2,10 +2,12 @@
 //! its experiment, and the verdict held to the held-out runs and the residual (`judge.rs`).
 
 use crate::catalogue::Effect;
+use crate::diagnosis::Diagnosis;
+use crate::diagnosis::Finding;
 use crate::experiment::separate;
-use crate::fit::{fit, holdout, mean, Context};
+use crate::fit::{fit, holdout, mean};
 use crate::model::{Model, SimError};
-use crate::select::{Diagnosis, Finding};
+use crate::nuisance::Context;
 use crate::stages::{Explanation, Explored, Work};
 use std::collections::BTreeMap;
 use std::sync::Arc;
@@ -217,11 +219,11 @@ fn at_bound(causes: &[Finding]) -> Vec<String> {
             on && (v - p.neutral).abs() > 1e-3 * span
         })
         .map(|(id, p, v)| {
-            let (lo, hi) = (crate::report::sig(p.lo), crate::report::sig(p.hi));
+            let (lo, hi) = (crate::numbers::sig(p.lo), crate::numbers::sig(p.hi));
             format!(
                 "{id}'s {} = {} sits on the end of its declared range [{lo}, {hi}]",
                 p.symbol,
-                crate::report::sig(v)
+                crate::numbers::sig(v)
             )
         })
         .collect()

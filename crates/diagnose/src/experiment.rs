@@ -11,8 +11,9 @@
 //! deviations by which such a recording would tell the two apart.
 
 use crate::manifest::RunValue;
-use crate::model::{Model, Prediction};
+use crate::model::Model;
 use crate::nuisance::{Offsets, Scales};
+use crate::reading::Prediction;
 use crate::recordings::Measured;
 use patchboard_patch::{InputValue, TimeFunction};
 use rayon::prelude::*;

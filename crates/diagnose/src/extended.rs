@@ -3,8 +3,8 @@
 //! the inputs' defaults, and the dials and parameters in a mod beside it.
 
 use crate::catalogue::Effect;
+use crate::diagnosis::Diagnosis;
 use crate::recordings::quote;
-use crate::select::Diagnosis;
 use patchboard_patch::paths::relative_path;
 use patchboard_patch::Patch;
 use std::fmt::Write as _;

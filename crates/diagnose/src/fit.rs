@@ -1,41 +1,21 @@
 //! Fitting a model to a recording set by simulation (output) error.
 //!
 //! Residuals are fractions of each pen's full scale, the nuisances solved in closed form at
-//! every evaluation (`nuisance.rs`). The cost is not smooth (stiction and dead bands switch),
-//! so a coarse scan of the parameter box, which includes the neutral point, comes before
-//! Levenberg–Marquardt, which works in box-normalised coordinates with forward differences of
-//! 1 % of the box. The 95 % intervals come from the curvature at the optimum, widened by
+//! every evaluation (`nuisance.rs`). The model is posed to the optimiser (`optimise.rs`: a
+//! coarse scan of the parameter box, then Levenberg–Marquardt in box coordinates) as a
+//! least-squares problem like any other. The 95 % intervals come from the curvature at the optimum, widened by
 //! √((1+ρ)/(1−ρ)) for residuals whose lag-1 autocorrelation is ρ: correlated residuals carry
 //! less information than their count says.
 
-use crate::model::{Model, Prediction, SimError};
-use crate::nuisance::{residuals, Found, Nuisances, Offsets, Residuals, Scales};
+use crate::model::{Model, SimError};
+use crate::nuisance::{Found, Nuisances, Offsets, Residuals};
+use crate::optimise::{self, LeastSquares};
 use crate::recordings::Measured;
-use levenberg_marquardt::{LeastSquaresProblem, LevenbergMarquardt};
-use nalgebra::{DMatrix, DVector, Dyn, Owned};
+use nalgebra::{DMatrix, DVector};
 use rayon::prelude::*;
 use std::collections::BTreeMap;
 
-/// What the recordings are and which nuisances they are allowed.
-#[derive(Debug, Clone, Copy)]
-pub struct Context<'a> {
-    /// The runs fitted (the estimation runs).
-    pub runs: &'a [Measured],
-    pub scales: &'a Scales,
-    pub nuis: Nuisances,
-    /// Runs the fit never sees, on which the held-out errors are judged (empty: each run held
-    /// out in turn from the others).
-    pub validation: &'a [Measured],
-    /// The noise (fractions of full scale, mean over channels): what a calibration prior's
-    /// residual is weighed against.
-    pub sigma: f64,
-}
-
-impl Context<'_> {
-    pub fn residuals(&self, pred: &[Prediction]) -> Residuals {
-        residuals(self.runs, pred, self.scales, self.nuis)
-    }
-}
+pub use crate::nuisance::Context;
 
 /// What a fit found.
 #[derive(Debug, Clone, PartialEq)]
@@ -61,122 +41,42 @@ pub struct Fit {
     pub rows: Vec<usize>,
 }
 
-/// The least-squares problem LM sees: parameters in [0, 1] per box side.
-struct Problem<'a> {
+/// A model against a recording set, as the optimiser sees it.
+struct Posed<'a> {
     model: &'a Model,
     ctx: Context<'a>,
-    u: DVector<f64>,
-    r: Option<DVector<f64>>,
 }
 
-/// The finite-difference step in box coordinates: large enough to see past stick–slip.
-const STEP: f64 = 0.01;
-
-impl Problem<'_> {
-    fn values(&self, u: &DVector<f64>) -> Vec<f64> {
-        self.model.params().iter().zip(u.iter()).map(|(p, u)| p.lo + u.clamp(0.0, 1.0) * (p.hi - p.lo)).collect()
+impl LeastSquares for Posed<'_> {
+    fn bounds(&self) -> Vec<(f64, f64)> {
+        self.model.params().iter().map(|p| (p.lo, p.hi)).collect()
     }
-
-    fn eval(&self, u: &DVector<f64>) -> Option<DVector<f64>> {
-        self.model.residuals(self.ctx, &self.values(u)).ok()
-    }
-
-    fn jacobian_at(&self, u: &DVector<f64>, r0: &DVector<f64>) -> Option<DMatrix<f64>> {
-        let n = u.len();
-        let cols: Vec<Option<DVector<f64>>> = (0..n)
-            .into_par_iter()
-            .map(|j| {
-                let mut v = u.clone();
-                let h = if v[j] + STEP <= 1.0 { STEP } else { -STEP };
-                v[j] += h;
-                self.eval(&v).map(|r| (r - r0) / h)
-            })
-            .collect();
-        let mut jac = DMatrix::zeros(r0.len(), n);
-        for (j, c) in cols.into_iter().enumerate() {
-            jac.set_column(j, &c?);
-        }
-        Some(jac)
-    }
-}
-
-impl LeastSquaresProblem<f64, Dyn, Dyn> for Problem<'_> {
-    type ResidualStorage = Owned<f64, Dyn>;
-    type JacobianStorage = Owned<f64, Dyn, Dyn>;
-    type ParameterStorage = Owned<f64, Dyn>;
-
-    fn set_params(&mut self, u: &DVector<f64>) {
-        self.u = u.map(|x| x.clamp(0.0, 1.0));
-        self.r = self.eval(&self.u.clone());
-    }
-
-    fn params(&self) -> DVector<f64> {
-        self.u.clone()
-    }
-
-    fn residuals(&self) -> Option<DVector<f64>> {
-        self.r.clone()
-    }
-
-    fn jacobian(&self) -> Option<DMatrix<f64>> {
-        self.jacobian_at(&self.u, self.r.as_ref()?)
+    fn residuals(&self, values: &[f64]) -> Option<DVector<f64>> {
+        self.model.residuals(self.ctx, values).ok()
     }
 }
 
 /// Fits `model`: from `start` (physical units), or a scan of the box when `None`; `patience`
 /// bounds Levenberg–Marquardt's evaluations (about that many per parameter).
 pub fn fit(model: &Model, ctx: Context, start: Option<&[f64]>, patience: usize) -> Result<Fit, SimError> {
-    let params = model.params();
-    let to_u = |v: &[f64]| {
-        DVector::from_iterator(v.len(), params.iter().zip(v).map(|(p, v)| ((v - p.lo) / (p.hi - p.lo)).clamp(0.0, 1.0)))
-    };
-    let mut problem = Problem { model, ctx, u: DVector::zeros(params.len()), r: None };
-    if params.is_empty() {
+    if model.params().is_empty() {
         return finish(model, ctx, &[], None);
     }
-    let u0 = match start {
-        Some(v) => to_u(v),
-        None => scan(&problem, &to_u(&model.neutral()), None),
-    };
-    problem.set_params(&u0);
-    if problem.r.is_none() {
+    let Some(o) = optimise::minimise(&Posed { model, ctx }, &model.neutral(), start, patience) else {
         return Err(SimError::Patch(format!("model {:?} cannot be simulated at its starting point", ids(model))));
-    }
-    let (problem, _) = LevenbergMarquardt::new().with_patience(patience).with_stepbound(0.5).minimize(problem);
-    let values = problem.values(&problem.u);
-    let jac_u = problem.r.as_ref().and_then(|r| problem.jacobian_at(&problem.u, r));
-    // Back to physical units: ∂r/∂p = ∂r/∂u / (hi − lo).
-    let jac = jac_u.map(|j| {
-        let mut j = j;
-        for (c, p) in params.iter().enumerate() {
-            j.column_mut(c).scale_mut(1.0 / (p.hi - p.lo));
-        }
-        j
-    });
-    finish(model, ctx, &values, jac)
+    };
+    finish(model, ctx, &o.values, o.jacobian)
 }
 
 /// The best point of the coarse scan (and of `also`, physical units, when given), as a fit
 /// with no intervals (a hypothesis that cannot win needs no more).
 pub fn scan_only(model: &Model, ctx: Context, also: Option<&[f64]>) -> Result<Fit, SimError> {
-    let params = model.params();
-    if params.is_empty() {
+    if model.params().is_empty() {
         return finish(model, ctx, &[], None);
     }
-    let problem = Problem { model, ctx, u: DVector::zeros(params.len()), r: None };
-    let neutral = DVector::from_iterator(
-        params.len(),
-        model.neutral().iter().zip(&params).map(|(n, p)| ((n - p.lo) / (p.hi - p.lo)).clamp(0.0, 1.0)),
-    );
-    let extra = also.map(|v| {
-        let v = model.complete(v);
-        DVector::from_iterator(
-            v.len(),
-            params.iter().zip(&v).map(|(p, v)| ((v - p.lo) / (p.hi - p.lo)).clamp(0.0, 1.0)),
-        )
-    });
-    let u = scan(&problem, &neutral, extra);
-    finish(model, ctx, &problem.values(&u), None)
+    let also = also.map(|v| model.complete(v));
+    let values = optimise::scan(&Posed { model, ctx }, &model.neutral(), also.as_deref());
+    finish(model, ctx, &values, None)
 }
 
 /// The Gauss–Newton point from the neutral values, physical units: each parameter stepped once
@@ -208,39 +108,6 @@ pub fn linear_point(model: &Model, ctx: Context, r0: &DVector<f64>) -> Option<Ve
 
 fn ids(model: &Model) -> Vec<String> {
     model.hypotheses.iter().map(|h| h.id.clone()).collect()
-}
-
-/// The best point of a coarse grid over the box, the neutral point among them (9 points a
-/// side for one parameter — a parameter that moves a resonance makes the misfit wave, and 5
-/// points miss its valley —, 5 for two, 3 for more, at most 81 in all).
-fn scan(problem: &Problem, neutral: &DVector<f64>, also: Option<DVector<f64>>) -> DVector<f64> {
-    let n = problem.u.len();
-    let side: usize = match n {
-        1 => 9,
-        2 => 5,
-        _ => 3,
-    };
-    let count = side.pow(n.min(4) as u32);
-    let mut grid: Vec<DVector<f64>> = (0..count)
-        .map(|i| {
-            DVector::from_iterator(
-                n,
-                (0..n).map(|j| {
-                    if j < 4 {
-                        ((i / side.pow(j as u32)) % side) as f64 / (side - 1) as f64
-                    } else {
-                        neutral[j]
-                    }
-                }),
-            )
-        })
-        .collect();
-    grid.push(neutral.clone());
-    grid.extend(also);
-    let costs: Vec<f64> =
-        grid.par_iter().map(|u| problem.eval(u).map_or(f64::INFINITY, |r| r.norm_squared())).collect();
-    let best = costs.iter().enumerate().min_by(|a, b| a.1.total_cmp(b.1)).map_or(0, |(i, _)| i);
-    grid.swap_remove(best)
 }
 
 /// The fit at `values`: residuals, information criterion, intervals.

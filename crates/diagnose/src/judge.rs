@@ -7,10 +7,12 @@
 //! systematic effect remains, the verdict is *not explained*: the catalogue lacks the cause,
 //! and what it found are named only as candidates, with where the residual concentrates.
 
-use crate::fit::{mean, Context};
-use crate::model::Prediction;
+use crate::diagnosis::Finding;
+use crate::diagnosis::Verdict;
+use crate::fit::mean;
+use crate::nuisance::Context;
 use crate::nuisance::Residuals;
-use crate::select::{Finding, Verdict};
+use crate::reading::Prediction;
 use crate::symptoms;
 use std::collections::BTreeMap;
 
@@ -20,23 +22,7 @@ pub const STRUCTURED: f64 = 0.5;
 /// …and it is well above the noise beyond this multiple of it (in-sample RMS).
 pub const ABOVE_NOISE: f64 = 2.0;
 
-/// Why the catalogue does not explain the recordings, and what it came nearest with.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Unexplained {
-    /// The channel whose residual stands most above its noise.
-    pub channel: String,
-    /// Its RMS residual and noise, fractions of full scale.
-    pub left: f64,
-    pub noise: f64,
-    /// The phase of the runs the residual concentrates in, with its RMS there.
-    pub phase: Option<(String, f64)>,
-    /// Its lag-1 autocorrelation.
-    pub autocorrelation: f64,
-    /// The explanations that came nearest: the effects found, then the best of the ranking.
-    pub candidates: Vec<String>,
-    /// In words, why the verdict is not a finding.
-    pub reason: String,
-}
+pub use crate::diagnosis::Unexplained;
 
 /// The lag-1 autocorrelation and RMS of each channel's residual, runs pooled.
 pub fn structure(res: &Residuals) -> BTreeMap<String, (f64, f64)> {
@@ -153,7 +139,7 @@ pub fn verdict(
 /// none, better than the patch as it is by the threshold) and that the verdict does not name,
 /// each with the criterion it failed: the verdict follows the ranking or says why not.
 pub fn passed_over(
-    ranked: &[crate::select::Ranked],
+    ranked: &[crate::diagnosis::Ranked],
     named: &[String],
     baseline_holdout: f64,
     threshold: f64,
@@ -167,8 +153,8 @@ pub fn passed_over(
         .collect()
 }
 
-fn why_not(r: &crate::select::Ranked, baseline_holdout: f64) -> String {
-    let sig = crate::report::sig;
+fn why_not(r: &crate::diagnosis::Ranked, baseline_holdout: f64) -> String {
+    let sig = crate::numbers::sig;
     let params = r.hypothesis.params.iter().zip(&r.fit.values).zip(&r.fit.intervals);
     for ((p, v), (lo, hi)) in params {
         if !(lo.is_finite() && hi.is_finite()) {
@@ -218,7 +204,7 @@ pub fn implausible(
     runs: &[crate::recordings::Measured],
     scales: &crate::nuisance::Scales,
 ) -> Vec<String> {
-    let sig = crate::report::sig;
+    let sig = crate::numbers::sig;
     let mut out = Vec::new();
     for (c, o) in &found.offsets {
         let fs = scales.get(c).copied().unwrap_or(1.0);

@@ -8,19 +8,17 @@
 //! readings of the last few parameter sets are kept. Every simulation of the whole set is
 //! counted.
 
-use crate::calibration::Calibration;
 use crate::catalogue::{Effect, Hypothesis, Param};
 use crate::reading::{self, Simulated};
 use crate::recordings::Measured;
+use crate::uncertain::Calibration;
 use patchboard_engine::{BuildOptions, Machine, Method, PotMode, RunConfig};
 use patchboard_patch::{InputValue, Patch};
 use rayon::prelude::*;
-use std::collections::BTreeMap;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::{Arc, Mutex};
 
-/// The predicted channels of one run at its measured instants, the pens' units.
-pub type Prediction = BTreeMap<String, Vec<f64>>;
+pub use crate::reading::Prediction;
 
 /// Why a model could not be simulated.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -162,7 +160,7 @@ impl Model {
 
     /// Every residual of `values` against the runs fitted: the recordings' (nuisances solved)
     /// and the calibration prior's, in the order a fit lays them out.
-    pub fn residuals(&self, ctx: crate::fit::Context, values: &[f64]) -> Result<nalgebra::DVector<f64>, SimError> {
+    pub fn residuals(&self, ctx: crate::nuisance::Context, values: &[f64]) -> Result<nalgebra::DVector<f64>, SimError> {
         let mut r = ctx.residuals(&self.simulate(ctx.runs, values)?).flat();
         r.extend(self.prior_residuals(values, ctx.sigma));
         Ok(nalgebra::DVector::from_vec(r))

@@ -11,7 +11,7 @@
 //!   effect can bend towards it; drift allowed where there is none costs a parameter per run
 //!   and channel, which BIC refuses).
 
-use crate::model::Prediction;
+use crate::reading::Prediction;
 use crate::recordings::Measured;
 use std::collections::BTreeMap;
 
@@ -307,5 +307,25 @@ fn median(v: &mut [f64]) -> f64 {
         v[n / 2]
     } else {
         0.5 * (v[n / 2 - 1] + v[n / 2])
+    }
+}
+/// What the recordings are and which nuisances they are allowed.
+#[derive(Debug, Clone, Copy)]
+pub struct Context<'a> {
+    /// The runs fitted (the estimation runs).
+    pub runs: &'a [Measured],
+    pub scales: &'a Scales,
+    pub nuis: Nuisances,
+    /// Runs the fit never sees, on which the held-out errors are judged (empty: each run held
+    /// out in turn from the others).
+    pub validation: &'a [Measured],
+    /// The noise (fractions of full scale, mean over channels): what a calibration prior's
+    /// residual is weighed against.
+    pub sigma: f64,
+}
+
+impl Context<'_> {
+    pub fn residuals(&self, pred: &[Prediction]) -> Residuals {
+        residuals(self.runs, pred, self.scales, self.nuis)
     }
 }

@@ -11,6 +11,9 @@ use patchboard_engine::Recording;
 use std::collections::BTreeMap;
 use std::sync::Arc;
 
+/// The predicted channels of one run at its measured instants, the pens' units.
+pub type Prediction = BTreeMap<String, Vec<f64>>;
+
 /// Into how many pieces a lagged reading cuts each recorded interval: linear interpolation's
 /// error, (Δ/4)²·|ÿ|/8, is then a sixteenth of what the recorded instants alone would give.
 pub const SUBDIVIDE: usize = 4;

@@ -3,31 +3,17 @@
 //! the patch extended with what was found, runnable. Charts are in `charts.rs`.
 
 use crate::catalogue::Effect;
+use crate::diagnosis::Diagnosis;
+use crate::diagnosis::Finding;
+use crate::diagnosis::Verdict;
 use crate::fit::mean;
 use crate::recordings::RecordingSet;
-use crate::select::{Diagnosis, Finding, Verdict};
 use crate::symptoms::ChannelSymptoms;
 use patchboard_patch::Patch;
 use serde_json::{json, Value};
 use std::fmt::Write as _;
 
-/// A number in four significant figures: `0.4043`, `79629`, `1.25e-3`.
-pub fn sig(v: f64) -> String {
-    if !v.is_finite() {
-        return "—".into();
-    }
-    let a = v.abs();
-    if a == 0.0 {
-        "0".into()
-    } else if a >= 1000.0 {
-        format!("{v:.0}")
-    } else if a < 1e-3 {
-        format!("{v:.3e}")
-    } else {
-        let decimals = (3 - a.log10().floor() as i32).max(0) as usize;
-        format!("{v:.decimals$}")
-    }
-}
+pub use crate::numbers::sig;
 
 fn pct(v: f64) -> String {
     format!("{:.2} %", 100.0 * v)

@@ -4,8 +4,8 @@
 //! the report names them beside the effect instead.
 
 use crate::catalogue::Effect;
+use crate::diagnosis::Finding;
 use crate::model::SimError;
-use crate::select::Finding;
 use crate::stages::{Explanation, Explored, Work};
 
 /// How close a freed pot must come to the dial the leading effect sets, as a fraction of it,

@@ -10,8 +10,9 @@
 //! single pots, pairs and triples are then fitted properly, as hypotheses beside the others.
 
 use crate::catalogue::{pot_param, Hypothesis};
-use crate::fit::{Context, Fit};
+use crate::fit::Fit;
 use crate::model::{Model, SimError};
+use crate::nuisance::Context;
 use nalgebra::{DMatrix, DVector};
 use rayon::prelude::*;
 use std::sync::Arc;

@@ -4,11 +4,13 @@
 //! of the held-out gain, ambiguity and its experiment, the verdict).
 
 use crate::catalogue::{choice_prior, Effect, Hypothesis};
-use crate::fit::{finish, fit, holdout_linear, linear_point, mean, scan_only, Context, Fit};
+use crate::diagnosis::Options;
+use crate::diagnosis::Ranked;
+use crate::fit::{finish, fit, holdout_linear, linear_point, mean, scan_only, Fit};
 use crate::model::{Model, ModelOptions, SimError};
+use crate::nuisance::Context;
 use crate::recordings::RecordingSet;
 use crate::screen::{delta_bic, screen, Screen};
-use crate::select::{Options, Ranked};
 use nalgebra::DMatrix;
 use patchboard_patch::Patch;
 use rayon::prelude::*;

@@ -6,9 +6,9 @@
 //! noise), the phase it concentrates in, the whiteness of the residual, its correlation with
 //! the command, and an oscillation in the steady phase present in one signal and not the other.
 
-use crate::fit::Context;
-use crate::model::Prediction;
+use crate::nuisance::Context;
 use crate::nuisance::Scales;
+use crate::reading::Prediction;
 use crate::recordings::Measured;
 use patchboard_patch::{InputValue, TimeFunction};
 use serde::Serialize;

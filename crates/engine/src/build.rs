@@ -29,7 +29,7 @@ impl Input {
     pub fn parse(node: &Node) -> Result<Input, Diagnostic> {
         let bad = |what: &str| {
             Diagnostic::new(node.location.clone(), format!("cannot read the input {}: {what}", node.describe()))
-                .help("write an input as `ID`, `ID*GAIN` (e.g. `pot10*10`) or `{from: ID, gain: GAIN}`")
+                .help("write an input as `ID`, `ID*GAIN` (e.g. `pot3*10`) or `{from: ID, gain: GAIN}`")
         };
         if node.as_map().is_some() {
             let from = node.get("from").and_then(|n| n.as_str()).ok_or_else(|| bad("no `from`"))?;

@@ -6,7 +6,7 @@
 //! sample-hold instants and the end.
 
 use crate::config::RunError;
-use crate::run::{Landings, Sim, INSIDE};
+use crate::sim::{Landings, Sim, INSIDE};
 use crate::solver::{dopri_dense, dopri_step};
 
 /// Returns the time reached (machine time) and whether the run halted.

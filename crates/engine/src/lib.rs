@@ -36,6 +36,7 @@ mod repop;
 mod rk4;
 mod run;
 pub mod settings;
+mod sim;
 mod solver;
 mod tape;
 

@@ -468,7 +468,8 @@ pub(crate) fn lower(blocks: &[Block<Term>], plan: &Plan, time_scale: f64) -> Pro
     program.breaks.sort_by(f64::total_cmp);
     program.breaks.dedup();
     if !plan.options.interpret {
-        program.native = crate::jit::Native::for_program(&program, &plan.codes);
+        program.native = crate::jit::Native::for_program(&program, &plan.codes)
+            .map(|n| Arc::new(n) as Arc<dyn crate::program::NativeCode>);
     }
     program
 }

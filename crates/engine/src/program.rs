@@ -8,6 +8,7 @@
 //! locates the instant (on both methods), so a switch does not depend on the step size.
 
 use crate::components::{sum, Block, Integrator, Term};
+use std::sync::Arc;
 
 /// One block's output from the signals before it (the interpreter's step, and what native
 /// code calls for the blocks it does not inline). `tp`, `pp`: problem time and the time whose
@@ -141,7 +142,57 @@ pub struct Program {
     /// β: machine time per problem time.
     pub(crate) time_scale: f64,
     /// The same evaluation as native code, when it could be compiled.
-    pub(crate) native: Option<crate::jit::Native>,
+    pub(crate) native: Option<Arc<dyn NativeCode>>,
+}
+
+/// The program's evaluation compiled to native code (the JIT's, `jit/`), as the program calls
+/// it: each the same as the interpreted evaluation of that name. Buffers are sized for the
+/// program (checked by the caller); times are problem time.
+#[allow(clippy::too_many_arguments)]
+pub(crate) trait NativeCode: std::fmt::Debug + Send + Sync {
+    /// The signals `v` and rates `dx` at (tp, x) (`full`: every block, else those the rates need).
+    fn eval(
+        &self,
+        p: &Program,
+        full: bool,
+        tp: f64,
+        pp: f64,
+        x: &[f64],
+        v: &mut [f64],
+        dx: &mut [f64],
+        modes: &Modes,
+        held: &[f64],
+    );
+    /// The modes `v` calls for into `out`; whether they differ from `now`.
+    fn live(&self, p: &Program, x: &[f64], v: &[f64], now: &Modes, out: &mut Modes) -> bool;
+    /// A whole RK4 step from (t, x0) with rates `k1` over `h` (machine time) into `x1`.
+    fn step(
+        &self,
+        p: &Program,
+        t: f64,
+        h: f64,
+        x0: &[f64],
+        k1: &[f64],
+        x1: &mut [f64],
+        v: &mut [f64],
+        modes: &Modes,
+        held: &[f64],
+    );
+    /// The evaluation and the modes at a step's end: (the modes differ, every amplifier within).
+    fn end(
+        &self,
+        p: &Program,
+        tp: f64,
+        pp: f64,
+        x: &[f64],
+        v: &mut [f64],
+        dx: &mut [f64],
+        modes: &Modes,
+        held: &[f64],
+        out: &mut Modes,
+    ) -> (bool, bool);
+    /// Whether every amplifier is within ±1 in `v` and every watched input within its range.
+    fn within(&self, p: &Program, v: &[f64]) -> bool;
 }
 
 impl Program {
@@ -266,38 +317,6 @@ impl Program {
             out.stops[k] = s;
         }
         differs
-    }
-
-    /// A whole RK4 step from (t, x0), `w.k[0]` the rates there, into `out` (as
-    /// `solver::rk4_step`, natively when the program has native code).
-    #[allow(clippy::too_many_arguments)]
-    pub(crate) fn rk4_step(
-        &self,
-        t: f64,
-        h: f64,
-        x0: &[f64],
-        out: &mut [f64],
-        w: &mut crate::solver::Work,
-        modes: &Modes,
-        held: &[f64],
-    ) {
-        match &self.native {
-            Some(n) => {
-                assert!(
-                    x0.len() == self.states.len()
-                        && out.len() == x0.len()
-                        && w.k[0].len() == x0.len()
-                        && w.v.len() == self.signals
-                        && modes.switches.len() == self.guards.len()
-                        && modes.stops.len() == x0.len()
-                        && held.len() == self.held_len,
-                    "buffers sized for another program"
-                );
-                let crate::solver::Work { v, k, .. } = w;
-                n.step(self, t, h, x0, &k[0], out, v, modes, held)
-            }
-            None => crate::solver::rk4_step(self, t, h, x0, out, w, modes, held),
-        }
     }
 
     /// At a step's end (machine time `t`, the step begun at `piece_at`): the whole evaluation

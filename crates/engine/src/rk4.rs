@@ -9,7 +9,7 @@
 //! step at every switch.
 
 use crate::config::RunError;
-use crate::run::{Landings, Sim};
+use crate::sim::{Landings, Sim};
 use crate::solver::hermite;
 
 /// Mode changes located within one grid step before the rest of it is taken as the machine

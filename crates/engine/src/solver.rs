@@ -24,6 +24,40 @@ impl Work {
     }
 }
 
+impl Program {
+    /// A whole RK4 step from (t, x0), `w.k[0]` the rates there, into `out` (as
+    /// `solver::rk4_step`, natively when the program has native code).
+    #[allow(clippy::too_many_arguments)]
+    pub(crate) fn rk4_step(
+        &self,
+        t: f64,
+        h: f64,
+        x0: &[f64],
+        out: &mut [f64],
+        w: &mut Work,
+        modes: &Modes,
+        held: &[f64],
+    ) {
+        match &self.native {
+            Some(n) => {
+                assert!(
+                    x0.len() == self.states.len()
+                        && out.len() == x0.len()
+                        && w.k[0].len() == x0.len()
+                        && w.v.len() == self.signals
+                        && modes.switches.len() == self.guards.len()
+                        && modes.stops.len() == x0.len()
+                        && held.len() == self.held_len,
+                    "buffers sized for another program"
+                );
+                let Work { v, k, .. } = w;
+                n.step(self, t, h, x0, &k[0], out, v, modes, held)
+            }
+            None => rk4_step(self, t, h, x0, out, w, modes, held),
+        }
+    }
+}
+
 /// One RK4 step of size `h` from (t, x0), with `w.k[0]` the rate at (t, x0) under `modes`.
 /// Leaves the new state in `out` (the stages in `w.k[1..4]`).
 #[inline]

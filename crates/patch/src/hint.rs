@@ -2,6 +2,7 @@
 //! that declares it, else the known name it is likely a typo of.
 
 use crate::diag::closest;
+use crate::input::read_text;
 use crate::yaml;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
@@ -46,10 +47,7 @@ pub fn mods_declaring(patch_file: &Path, name: &str) -> Vec<PathBuf> {
 /// parameter, or a component it adds. Read as YAML only, so a mod with other mistakes still
 /// answers.
 fn declares(file: &Path, name: &str) -> bool {
-    if !std::fs::metadata(file).is_ok_and(|m| m.is_file() && m.len() <= 1 << 20) {
-        return false;
-    }
-    let Ok(text) = std::fs::read_to_string(file) else { return false };
+    let Ok(text) = read_text(file, "a mod", 1 << 20) else { return false };
     let Ok(root) = yaml::parse(&text, &Arc::new(file.to_path_buf())) else { return false };
     root.get("mod").is_some()
         && ["inputs", "parameters", "add"].iter().any(|key| {

@@ -8,9 +8,7 @@ use plotters::coord::types::RangedCoordf64;
 use plotters::coord::{CoordTranslate, Shift};
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
-use plotters::style::FontStyle;
 use std::collections::BTreeSet;
-use std::sync::Once;
 
 pub(crate) const PAPER: RGBColor = RGBColor(252, 250, 242);
 pub(crate) const GRID_FINE: RGBColor = RGBColor(240, 214, 190);
@@ -29,21 +27,6 @@ pub(crate) const INKS: [RGBColor; 8] = [
     RGBColor(0, 128, 128),
     RGBColor(230, 120, 0),
 ];
-
-static FONT: Once = Once::new();
-
-/// DejaVu Sans, embedded: no system font or library is needed.
-pub(crate) const FONT_BYTES: &[u8] = include_bytes!("../../../assets/fonts/DejaVuSans.ttf");
-
-/// Registers the embedded DejaVu Sans as the `sans-serif` family, once per process.
-pub(crate) fn register_font() {
-    FONT.call_once(|| {
-        let bytes: &'static [u8] = FONT_BYTES;
-        // The font is embedded and known good; a failure here would leave text undrawn, not
-        // crash, so it is ignored.
-        let _ = plotters::style::register_font("sans-serif", FontStyle::Normal, bytes);
-    });
-}
 
 pub(crate) fn err(e: impl std::fmt::Display) -> String {
     e.to_string()

@@ -23,6 +23,7 @@
 
 mod bars;
 mod draw;
+mod font;
 mod lanes;
 mod raster;
 mod render;

@@ -25,7 +25,7 @@ impl<'a> Raster<'a> {
 
 fn font() -> Option<&'static FontRef<'static>> {
     static FONT: OnceLock<Option<FontRef<'static>>> = OnceLock::new();
-    FONT.get_or_init(|| FontRef::try_from_slice(crate::draw::FONT_BYTES).ok()).as_ref()
+    FONT.get_or_init(|| FontRef::try_from_slice(crate::font::FONT_BYTES).ok()).as_ref()
 }
 
 type Result<E> = std::result::Result<(), DrawingErrorKind<E>>;
@@ -252,7 +252,7 @@ mod tests {
     const SIZE: f32 = 13.0;
 
     fn font() -> FontRef<'static> {
-        FontRef::try_from_slice(crate::draw::FONT_BYTES).unwrap()
+        FontRef::try_from_slice(crate::font::FONT_BYTES).unwrap()
     }
 
     /// Each glyph's ink as laid out, in pixels from the start of the baseline, y down.

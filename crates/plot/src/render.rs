@@ -52,7 +52,7 @@ pub(crate) fn render(fig: &impl Figure, format: Format, width: u32, height: u32)
     if fig.is_empty() {
         return Err(PlotError::Empty);
     }
-    crate::draw::register_font();
+    crate::font::register_font();
     match format {
         Format::Png => {
             let mut rgb = vec![0u8; width as usize * height as usize * 3];

@@ -18,7 +18,7 @@ mod decide;
 mod emitter;
 mod layout;
 
-use crate::program::{Modes, Program};
+use crate::program::{Modes, NativeCode, Program};
 use std::sync::Arc;
 
 /// What native code is handed: the instant, the buffers, the numbers and the program (for
@@ -311,4 +311,55 @@ extern "C" {
 #[cfg(not(all(target_os = "linux", target_env = "gnu")))]
 pub(crate) unsafe extern "C" fn sincos(_: f64, _: *mut f64, _: *mut f64) {
     unreachable!("no sine and cosine are fused on this host")
+}
+/// What the program calls: the inherent methods above, by name.
+impl NativeCode for Native {
+    fn eval(
+        &self,
+        p: &Program,
+        full: bool,
+        tp: f64,
+        pp: f64,
+        x: &[f64],
+        v: &mut [f64],
+        dx: &mut [f64],
+        modes: &Modes,
+        held: &[f64],
+    ) {
+        Native::eval(self, p, full, tp, pp, x, v, dx, modes, held)
+    }
+    fn live(&self, p: &Program, x: &[f64], v: &[f64], now: &Modes, out: &mut Modes) -> bool {
+        Native::live(self, p, x, v, now, out)
+    }
+    fn step(
+        &self,
+        p: &Program,
+        t: f64,
+        h: f64,
+        x0: &[f64],
+        k1: &[f64],
+        x1: &mut [f64],
+        v: &mut [f64],
+        modes: &Modes,
+        held: &[f64],
+    ) {
+        Native::step(self, p, t, h, x0, k1, x1, v, modes, held)
+    }
+    fn end(
+        &self,
+        p: &Program,
+        tp: f64,
+        pp: f64,
+        x: &[f64],
+        v: &mut [f64],
+        dx: &mut [f64],
+        modes: &Modes,
+        held: &[f64],
+        out: &mut Modes,
+    ) -> (bool, bool) {
+        Native::end(self, p, tp, pp, x, v, dx, modes, held, out)
+    }
+    fn within(&self, p: &Program, v: &[f64]) -> bool {
+        Native::within(self, p, v)
+    }
 }

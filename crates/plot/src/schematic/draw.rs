@@ -1,6 +1,6 @@
 //! The symbols of an analog-computer program drawing, on the recorder's paper.
 
-use super::layout::{Layout, FONT_PX, LINE_H};
+use super::geometry::{Layout, FONT_PX, LINE_H};
 use super::{Schematic, Symbol};
 use crate::draw::{err, INKS, INK_TEXT, PAPER};
 use plotters::coord::Shift;

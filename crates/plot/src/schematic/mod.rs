@@ -7,12 +7,13 @@
 //! alone, as numbers, so it can be checked without drawing.
 
 mod draw;
+mod geometry;
 mod layout;
 mod route;
 
 use crate::render::{self, Figure, Format};
 use crate::PlotError;
-pub use layout::{Layout, Placed, Wire};
+pub use geometry::{Layout, Placed, Wire};
 
 /// The drawing of a component.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -124,7 +125,7 @@ impl Schematic {
     /// Where every node and wire goes; an edge naming no node, or two nodes of one id, is an
     /// error.
     pub fn layout(&self) -> Result<Layout, PlotError> {
-        crate::draw::register_font();
+        crate::font::register_font();
         layout::layout(self)
     }
 

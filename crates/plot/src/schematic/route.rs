@@ -6,7 +6,7 @@
 //! to its lane, runs back left and rises into its target from the left, as on a program
 //! drawing; lanes are shared by feedback that spans different layers.
 
-use super::layout::{text_width, Dir, Layout, Net, Placed, Slot, Wire, GAP, MARGIN};
+use super::geometry::{text_width, Dir, Layout, Net, Placed, Slot, Wire, GAP, MARGIN};
 use super::Schematic;
 use std::collections::HashMap;
 

@@ -1,0 +1,248 @@
+//! The optimiser under every fit: a least-squares problem over a box of parameters, minimised
+//! by a coarse scan of the box (which includes the neutral point) and then Levenberg–Marquardt
+//! in box-normalised coordinates with forward differences of 1 % of the box. The cost of a
+//! simulated model is not smooth (stiction and dead bands switch), hence the scan first and
+//! the wide difference step. Nothing here knows of models or recordings: `fit.rs` poses a
+//! model as a [`LeastSquares`] problem, and the tests pose analytic ones.
+
+use levenberg_marquardt::{LeastSquaresProblem, LevenbergMarquardt};
+use nalgebra::{DMatrix, DVector, Dyn, Owned};
+use rayon::prelude::*;
+
+/// A least-squares problem over a box: what the optimiser sees.
+pub trait LeastSquares: Sync {
+    /// Each parameter's (lo, hi), physical units; lo < hi.
+    fn bounds(&self) -> Vec<(f64, f64)>;
+    /// The residual vector at `values` (physical units, inside the box), or `None` where the
+    /// problem cannot be evaluated (the optimiser steps back from there).
+    fn residuals(&self, values: &[f64]) -> Option<DVector<f64>>;
+}
+
+/// Where the optimiser stopped: the values (physical units) and the Jacobian of the residuals
+/// there in physical units (`None` when a column could not be evaluated).
+#[derive(Debug, Clone)]
+pub struct Optimum {
+    pub values: Vec<f64>,
+    pub jacobian: Option<DMatrix<f64>>,
+}
+
+/// The finite-difference step in box coordinates: large enough to see past stick–slip.
+const STEP: f64 = 0.01;
+
+/// The problem in box coordinates, as Levenberg–Marquardt takes it: each parameter in [0, 1].
+struct Boxed<'a, P: LeastSquares> {
+    problem: &'a P,
+    bounds: Vec<(f64, f64)>,
+    u: DVector<f64>,
+    r: Option<DVector<f64>>,
+}
+
+impl<P: LeastSquares> Boxed<'_, P> {
+    fn values(&self, u: &DVector<f64>) -> Vec<f64> {
+        self.bounds.iter().zip(u.iter()).map(|((lo, hi), u)| lo + u.clamp(0.0, 1.0) * (hi - lo)).collect()
+    }
+
+    fn to_u(&self, v: &[f64]) -> DVector<f64> {
+        DVector::from_iterator(
+            v.len(),
+            self.bounds.iter().zip(v).map(|((lo, hi), v)| ((v - lo) / (hi - lo)).clamp(0.0, 1.0)),
+        )
+    }
+
+    fn eval(&self, u: &DVector<f64>) -> Option<DVector<f64>> {
+        self.problem.residuals(&self.values(u))
+    }
+
+    fn jacobian_at(&self, u: &DVector<f64>, r0: &DVector<f64>) -> Option<DMatrix<f64>> {
+        let n = u.len();
+        let cols: Vec<Option<DVector<f64>>> = (0..n)
+            .into_par_iter()
+            .map(|j| {
+                let mut v = u.clone();
+                let h = if v[j] + STEP <= 1.0 { STEP } else { -STEP };
+                v[j] += h;
+                self.eval(&v).map(|r| (r - r0) / h)
+            })
+            .collect();
+        let mut jac = DMatrix::zeros(r0.len(), n);
+        for (j, c) in cols.into_iter().enumerate() {
+            jac.set_column(j, &c?);
+        }
+        Some(jac)
+    }
+
+    /// The best point of a coarse grid over the box, the neutral point among them (9 points a
+    /// side for one parameter — a parameter that moves a resonance makes the misfit wave, and 5
+    /// points miss its valley —, 5 for two, 3 for more, at most 81 in all; beyond four
+    /// parameters the rest stay neutral), and `also` when given.
+    fn scan(&self, neutral: &DVector<f64>, also: Option<DVector<f64>>) -> DVector<f64> {
+        let n = neutral.len();
+        let side: usize = match n {
+            1 => 9,
+            2 => 5,
+            _ => 3,
+        };
+        let count = side.pow(n.min(4) as u32);
+        let mut grid: Vec<DVector<f64>> = (0..count)
+            .map(|i| {
+                DVector::from_iterator(
+                    n,
+                    (0..n).map(|j| {
+                        if j < 4 {
+                            ((i / side.pow(j as u32)) % side) as f64 / (side - 1) as f64
+                        } else {
+                            neutral[j]
+                        }
+                    }),
+                )
+            })
+            .collect();
+        grid.push(neutral.clone());
+        grid.extend(also);
+        let costs: Vec<f64> =
+            grid.par_iter().map(|u| self.eval(u).map_or(f64::INFINITY, |r| r.norm_squared())).collect();
+        let best = costs.iter().enumerate().min_by(|a, b| a.1.total_cmp(b.1)).map_or(0, |(i, _)| i);
+        grid.swap_remove(best)
+    }
+}
+
+impl<P: LeastSquares> LeastSquaresProblem<f64, Dyn, Dyn> for Boxed<'_, P> {
+    type ResidualStorage = Owned<f64, Dyn>;
+    type JacobianStorage = Owned<f64, Dyn, Dyn>;
+    type ParameterStorage = Owned<f64, Dyn>;
+
+    fn set_params(&mut self, u: &DVector<f64>) {
+        self.u = u.map(|x| x.clamp(0.0, 1.0));
+        self.r = self.eval(&self.u.clone());
+    }
+
+    fn params(&self) -> DVector<f64> {
+        self.u.clone()
+    }
+
+    fn residuals(&self) -> Option<DVector<f64>> {
+        self.r.clone()
+    }
+
+    fn jacobian(&self) -> Option<DMatrix<f64>> {
+        self.jacobian_at(&self.u, self.r.as_ref()?)
+    }
+}
+
+fn boxed<P: LeastSquares>(problem: &P) -> Boxed<'_, P> {
+    let bounds = problem.bounds();
+    Boxed { problem, u: DVector::zeros(bounds.len()), bounds, r: None }
+}
+
+/// The minimum of `problem`: from `start` (physical units), or from the best point of a scan
+/// of the box (`neutral` among its points) when `None`; `patience` bounds Levenberg–Marquardt's
+/// evaluations (about that many per parameter). `None` when the start cannot be evaluated.
+pub fn minimise<P: LeastSquares>(
+    problem: &P,
+    neutral: &[f64],
+    start: Option<&[f64]>,
+    patience: usize,
+) -> Option<Optimum> {
+    let mut b = boxed(problem);
+    let u0 = match start {
+        Some(v) => b.to_u(v),
+        None => b.scan(&b.to_u(neutral), None),
+    };
+    b.set_params(&u0);
+    b.r.as_ref()?;
+    let (b, _) = LevenbergMarquardt::new().with_patience(patience).with_stepbound(0.5).minimize(b);
+    let values = b.values(&b.u);
+    // Back to physical units: ∂r/∂p = ∂r/∂u / (hi − lo).
+    let jacobian = b.r.as_ref().and_then(|r| b.jacobian_at(&b.u, r)).map(|mut j| {
+        for (c, (lo, hi)) in b.bounds.iter().enumerate() {
+            j.column_mut(c).scale_mut(1.0 / (hi - lo));
+        }
+        j
+    });
+    Some(Optimum { values, jacobian })
+}
+
+/// The best point of the scan of the box alone (`neutral` among its points, and `also`,
+/// physical units, when given), physical units.
+pub fn scan<P: LeastSquares>(problem: &P, neutral: &[f64], also: Option<&[f64]>) -> Vec<f64> {
+    let b = boxed(problem);
+    let also = also.map(|v| b.to_u(v));
+    let u = b.scan(&b.to_u(neutral), also);
+    b.values(&u)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// y = a·e^(−b·t) sampled without noise: the optimum is the generating (a, b).
+    struct Decay {
+        t: Vec<f64>,
+        y: Vec<f64>,
+    }
+
+    impl LeastSquares for Decay {
+        fn bounds(&self) -> Vec<(f64, f64)> {
+            vec![(0.1, 10.0), (0.01, 5.0)]
+        }
+        fn residuals(&self, v: &[f64]) -> Option<DVector<f64>> {
+            Some(DVector::from_iterator(
+                self.t.len(),
+                self.t.iter().zip(&self.y).map(|(t, y)| v[0] * (-v[1] * t).exp() - y),
+            ))
+        }
+    }
+
+    #[test]
+    fn an_exponential_decay_is_fitted_to_its_generating_constants() {
+        let t: Vec<f64> = (0..40).map(|i| f64::from(i) * 0.1).collect();
+        let y = t.iter().map(|t| 2.5 * (-0.8 * t).exp()).collect();
+        let p = Decay { t, y };
+        let o = minimise(&p, &[1.0, 1.0], None, 100).unwrap();
+        assert!((o.values[0] - 2.5).abs() < 1e-6 && (o.values[1] - 0.8).abs() < 1e-6, "{:?}", o.values);
+        // The Jacobian in physical units: ∂r/∂a at t = 0 is 1, forward differences of 1 % of
+        // the box read the curvature of ∂r/∂b only approximately.
+        let j = o.jacobian.unwrap();
+        assert!((j[(0, 0)] - 1.0).abs() < 1e-9, "{}", j[(0, 0)]);
+        assert!(j[(10, 1)] < 0.0, "a faster decay lowers the curve");
+    }
+
+    /// Rosenbrock's valley as residuals (10·(y − x²), 1 − x): minimum 0 at (1, 1).
+    struct Rosenbrock;
+
+    impl LeastSquares for Rosenbrock {
+        fn bounds(&self) -> Vec<(f64, f64)> {
+            vec![(-2.0, 2.0), (-1.0, 3.0)]
+        }
+        fn residuals(&self, v: &[f64]) -> Option<DVector<f64>> {
+            Some(DVector::from_vec(vec![10.0 * (v[1] - v[0] * v[0]), 1.0 - v[0]]))
+        }
+    }
+
+    #[test]
+    fn rosenbrocks_valley_is_followed_to_its_minimum() {
+        let o = minimise(&Rosenbrock, &[-1.5, 2.0], Some(&[-1.5, 2.0]), 200).unwrap();
+        assert!((o.values[0] - 1.0).abs() < 1e-4 && (o.values[1] - 1.0).abs() < 1e-4, "{:?}", o.values);
+    }
+
+    /// A problem with a hole: the optimiser never returns a point it could not evaluate, and
+    /// a start in the hole is refused.
+    struct Holed;
+
+    impl LeastSquares for Holed {
+        fn bounds(&self) -> Vec<(f64, f64)> {
+            vec![(0.0, 4.0)]
+        }
+        fn residuals(&self, v: &[f64]) -> Option<DVector<f64>> {
+            (v[0] < 3.0).then(|| DVector::from_vec(vec![v[0] - 1.0]))
+        }
+    }
+
+    #[test]
+    fn a_point_that_cannot_be_evaluated_is_never_the_answer() {
+        assert!(minimise(&Holed, &[2.0], Some(&[3.5]), 50).is_none());
+        let o = minimise(&Holed, &[2.0], None, 50).unwrap();
+        assert!((o.values[0] - 1.0).abs() < 1e-9, "{:?}", o.values);
+        assert_eq!(scan(&Holed, &[3.5], None), vec![1.0], "the scan's grid point nearest the minimum");
+    }
+}
