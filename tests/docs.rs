@@ -104,8 +104,12 @@ fn run_block(commands: &[Vec<String>], scratch: &Path) -> String {
     stdout
 }
 
-/// Wall-clock times, which no two runs share: "in 6.9 s" reads "in # s".
+/// What no two runs share: wall-clock times ("in 6.9 s" reads "in # s"), and the count of
+/// simulations a diagnosis took, which two threads asking for the same simulation at once can
+/// move by one ("(394 simulations" reads "(# simulations").
 fn timeless(line: &str) -> String {
+    let uncounted = uncounted(line);
+    let line = uncounted.as_str();
     let mut out = String::new();
     let mut rest = line;
     while let Some(i) = rest.find(" in ") {
@@ -119,6 +123,20 @@ fn timeless(line: &str) -> String {
     }
     out.push_str(rest);
     out
+}
+
+fn uncounted(line: &str) -> String {
+    match line.find(" simulations of the set") {
+        Some(end) => {
+            let start = line[..end].rfind('(').map_or(end, |i| i + 1);
+            if line[start..end].chars().all(|c| c.is_ascii_digit() || c == '.') && start < end {
+                format!("{}#{}", &line[..start], &line[end..])
+            } else {
+                line.to_string()
+            }
+        }
+        None => line.to_string(),
+    }
 }
 
 /// Whether the program's output shows the documented lines in order, from wherever the first
@@ -199,6 +217,10 @@ fn every_command_the_docs_show_with_its_output_prints_that_output() {
 #[test]
 fn the_matcher_keeps_order_and_elides_only_where_the_docs_say() {
     let printed = "a\nb 1\nc in 3.2 s (x)\nd\n";
+    assert_eq!(
+        timeless("diagnosed 3 runs in 6.9 s (394 simulations of the set); …"),
+        "diagnosed 3 runs in # s (# simulations of the set); …"
+    );
     let doc = |l: &[&str]| l.iter().map(|s| s.to_string()).collect::<Vec<_>>();
     assert!(shows(&doc(&["a", "b …", "c in 9 s (x)"]), printed).is_ok());
     assert!(shows(&doc(&["a", "…", "d"]), printed).is_ok());
