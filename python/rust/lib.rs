@@ -15,15 +15,13 @@ use pyo3::types::{PyBytes, PyDict, PyList};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
-use patchboard_diagnose::fit::{mean, Context as FitContext};
-use patchboard_diagnose::model::Prediction;
-use patchboard_diagnose::symptoms::ChannelSymptoms;
+use patchboard_diagnose::reported::Reported;
 use patchboard_diagnose::{
-    charts, report, symptoms, Catalogue, Diagnosis, Drift, Manifest, Nuisances, Offsets, Options, RecordingSet,
+    charts, report, Catalogue, Diagnosis, Drift, Manifest, Nuisances, Offsets, Options, RecordingSet,
 };
 use patchboard_diagnose::{SynthError, SynthOptions};
 use patchboard_engine::recorder::sample_time;
-use patchboard_engine::{BuildOptions, Machine, Method, PotMode, Run, RunConfig};
+use patchboard_engine::{BuildOptions, Machine, Method, PotMode, Run, RunConfig, RunRequest};
 use patchboard_patch::diag::{clip, QUOTE_LIMIT};
 use patchboard_patch::potcheck::{self, PotTable};
 use patchboard_patch::{Diagnostic, Diagnostics, Patch};
@@ -156,23 +154,9 @@ struct RunArgs {
 }
 
 fn run_config(patch: &Patch, a: &RunArgs) -> Result<RunConfig, Fail> {
-    let d = &patch.run;
-    let method: Method = match (&a.method, &d.method) {
-        (Some(m), _) => m.parse().map_err(bad)?,
-        (None, Some(m)) => m.parse().map_err(|e: String| bad(format!("{}: run.method: {e}", patch.file.display())))?,
-        (None, None) => Method::Rk4,
-    };
-    let defaults = RunConfig::default();
-    let cfg = RunConfig {
-        t_end: a.t_end.or(d.t_end).unwrap_or(defaults.t_end),
-        dt: a.dt.or(d.dt).unwrap_or(defaults.dt),
-        sample: a.sample.or(d.sample).unwrap_or(defaults.sample),
-        method,
-        halt_on_overload: a.halt_on_overload,
-        ..defaults
-    };
-    cfg.validate().map_err(bad)?;
-    Ok(cfg)
+    let method: Option<Method> = a.method.as_deref().map(str::parse).transpose().map_err(bad)?;
+    let asked = RunRequest { t_end: a.t_end, dt: a.dt, sample: a.sample, method, halt_on_overload: a.halt_on_overload };
+    RunConfig::for_patch(patch, &asked).map_err(bad)
 }
 
 fn array<'py>(py: Python<'py>, v: Vec<f64>) -> Bound<'py, PyArray1<f64>> {
@@ -303,14 +287,8 @@ struct Diagnosed {
     patch_path: PathBuf,
     mods: Vec<PathBuf>,
     sets: Vec<(String, String)>,
-    base_pred: Vec<Prediction>,
-    ext_pred: Vec<Prediction>,
-    analysed: Vec<ChannelSymptoms>,
-    sentences: Vec<String>,
-    /// The symptoms of what the extended patch still leaves.
-    left: Vec<String>,
-    scales: BTreeMap<String, f64>,
-    units: BTreeMap<String, String>,
+    /// The curves and symptoms the report is written from.
+    reported: Reported,
     elapsed: f64,
 }
 
@@ -318,7 +296,7 @@ struct Diagnosed {
 impl Diagnosed {
     /// `report.json`, as JSON text.
     fn report_json(&self) -> PyResult<String> {
-        let json = report::json(&self.d, &self.analysed, &self.sentences, &self.patch);
+        let json = report::json(&self.d, &self.reported.symptoms, &self.reported.sentences, &self.patch);
         serde_json::to_string_pretty(&json).map_err(|e| PyRuntimeError::new_err(e.to_string()))
     }
 
@@ -334,17 +312,17 @@ impl Diagnosed {
 
     /// `report.md`.
     fn markdown(&self) -> String {
-        report::markdown_left(&self.d, &self.set, &self.sentences, &self.left, &self.patch)
+        report::markdown_left(&self.d, &self.set, &self.reported.sentences, &self.reported.left, &self.patch)
     }
 
     /// The symptoms of the patch as it is, one sentence per channel.
     fn symptoms(&self) -> Vec<String> {
-        self.sentences.clone()
+        self.reported.sentences.clone()
     }
 
     /// The symptoms of what the extended patch still leaves, one sentence per channel.
     fn symptoms_left(&self) -> Vec<String> {
-        self.left.clone()
+        self.reported.left.clone()
     }
 
     /// `extended.yaml` and `extended-settings.yaml` (when there is one), their paths written
@@ -362,7 +340,10 @@ impl Diagnosed {
     /// The charts (`run-NAME.png`, `ranking.png`, `experiment.png`): (file name, PNG bytes).
     fn charts<'py>(&self, py: Python<'py>) -> PyResult<Vec<(String, Bound<'py, PyBytes>)>> {
         let files = py
-            .detach(|| charts::charts(&self.set, &self.base_pred, &self.ext_pred, &self.d, &self.scales, &self.units))
+            .detach(|| {
+                let r = &self.reported;
+                charts::charts(&self.set, &r.base, &r.extended, &self.d, &r.scales, &r.units)
+            })
             .map_err(|e| raise(py, run_failed(format!("the charts failed: {e}"))))?;
         Ok(files.into_iter().map(|(n, b)| (n, PyBytes::new(py, &b))).collect())
     }
@@ -385,13 +366,15 @@ impl Diagnosed {
                         .map_or(0.0, |v| if v.len() == n { v[k] } else { v.first().copied().unwrap_or(0.0) })
                 };
                 let (ob, oe) = (offset(&self.d.baseline.found), offset(&self.d.extended.found));
-                let (Some(b), Some(e)) = (self.base_pred[k].get(c), self.ext_pred[k].get(c)) else { continue };
+                let (Some(b), Some(e)) = (self.reported.base[k].get(c), self.reported.extended[k].get(c)) else {
+                    continue;
+                };
                 let ch = PyDict::new(py);
                 ch.set_item("recorded", array(py, m.clone()))?;
                 ch.set_item("patch", array(py, b.iter().map(|v| v + ob).collect()))?;
                 ch.set_item("extended", array(py, e.iter().map(|v| v + oe).collect()))?;
-                ch.set_item("unit", self.units.get(c).cloned().unwrap_or_default())?;
-                ch.set_item("full_scale", self.scales.get(c).copied().unwrap_or(1.0))?;
+                ch.set_item("unit", self.reported.units.get(c).cloned().unwrap_or_default())?;
+                ch.set_item("full_scale", self.reported.scales.get(c).copied().unwrap_or(1.0))?;
                 channels.set_item(c, ch)?;
             }
             run.set_item("channels", channels)?;
@@ -500,32 +483,9 @@ fn diagnose(
             .map_err(|e| run_failed(format!("the diagnosis failed: {e}")))?;
         let elapsed = started.elapsed().as_secs_f64();
 
-        let (base_pred, ext_pred) = patchboard_diagnose::select::predictions(&p, &set, &d)
-            .map_err(|e| run_failed(format!("the predictions failed: {e}")))?;
-        let scales: BTreeMap<String, f64> = machine.pens().map(|p| (p.id.clone(), p.full_scale.abs())).collect();
-        let units: BTreeMap<String, String> = machine.pens().map(|p| (p.id.clone(), p.unit.clone())).collect();
-        // The symptoms under the nuisances the diagnosis settled on, as the CLI reads them.
-        let ctx =
-            FitContext { runs: &set.runs, scales: &scales, nuis: d.nuisances, validation: &[], sigma: mean(&d.noise) };
-        let analysed = symptoms::analyse(ctx, &base_pred, &units);
-        let sentences = symptoms::describe(&analysed, &d.noise, &scales);
-        let left = symptoms::describe(&symptoms::analyse(ctx, &ext_pred, &units), &d.noise, &scales);
-        Ok(Diagnosed {
-            d,
-            patch: p,
-            set,
-            patch_path,
-            mods,
-            sets,
-            base_pred,
-            ext_pred,
-            analysed,
-            sentences,
-            left,
-            scales,
-            units,
-            elapsed,
-        })
+        let reported =
+            Reported::of(&p, &machine, &set, &d).map_err(|e| run_failed(format!("the predictions failed: {e}")))?;
+        Ok(Diagnosed { d, patch: p, set, patch_path, mods, sets, reported, elapsed })
     });
     done.map_err(|f| raise(py, f))
 }

@@ -5,10 +5,9 @@ use crate::setup::{load_patch, pot_mode};
 use crate::{outdir, Exit};
 use anyhow::Context;
 use indicatif::{ProgressBar, ProgressStyle};
-use patchboard_diagnose::fit::{mean, Context as FitContext};
-use patchboard_diagnose::{
-    charts, report, symptoms, Catalogue, Drift, Manifest, Nuisances, Offsets, Options, RecordingSet,
-};
+use patchboard_diagnose::fit::mean;
+use patchboard_diagnose::reported::Reported;
+use patchboard_diagnose::{charts, report, Catalogue, Drift, Manifest, Nuisances, Offsets, Options, RecordingSet};
 use patchboard_diagnose::{SynthError, SynthOptions};
 use patchboard_engine::{BuildOptions, Machine};
 use std::collections::BTreeMap;
@@ -115,17 +114,9 @@ pub fn diagnose(a: &DiagnoseArgs) -> anyhow::Result<u8> {
     bar.finish_and_clear();
     let elapsed = started.elapsed().as_secs_f64();
 
-    let (base_pred, ext_pred) = patchboard_diagnose::select::predictions(&patch, &set, &d)?;
-    let scales: BTreeMap<String, f64> = machine.pens().map(|p| (p.id.clone(), p.full_scale.abs())).collect();
-    let units: BTreeMap<String, String> = machine.pens().map(|p| (p.id.clone(), p.unit.clone())).collect();
-    // The symptoms under the nuisances the diagnosis settled on, not those it was left to choose.
-    let ctx =
-        FitContext { runs: &set.runs, scales: &scales, nuis: d.nuisances, validation: &[], sigma: mean(&d.noise) };
-    let analysed = symptoms::analyse(ctx, &base_pred, &units);
-    let sentences = symptoms::describe(&analysed, &d.noise, &scales);
-    let left = symptoms::describe(&symptoms::analyse(ctx, &ext_pred, &units), &d.noise, &scales);
+    let reported = Reported::of(&patch, &machine, &set, &d)?;
 
-    let json = report::json(&d, &analysed, &sentences, &patch);
+    let json = report::json(&d, &reported.symptoms, &reported.sentences, &patch);
     let sources = patchboard_diagnose::extended::Sources {
         title: patch.title.clone().unwrap_or_else(|| patch.name.clone()),
         patch: patch_path.clone(),
@@ -141,17 +132,17 @@ pub fn diagnose(a: &DiagnoseArgs) -> anyhow::Result<u8> {
     let (extended, settings) = patchboard_diagnose::extended::extended(&d, &sources, &patch, &a.out);
     let mut files: Vec<(String, Vec<u8>)> = vec![
         ("report.json".into(), (serde_json::to_string_pretty(&json)? + "\n").into_bytes()),
-        ("report.md".into(), report::markdown_left(&d, &set, &sentences, &left, &patch).into_bytes()),
+        ("report.md".into(), report::markdown_left(&d, &set, &reported.sentences, &reported.left, &patch).into_bytes()),
         ("extended.yaml".into(), extended.into_bytes()),
     ];
     if let Some(s) = settings {
         files.push(("extended-settings.yaml".into(), s.into_bytes()));
     }
-    files.extend(charts::charts(&set, &base_pred, &ext_pred, &d, &scales, &units)?);
+    files.extend(charts::charts(&set, &reported.base, &reported.extended, &d, &reported.scales, &reported.units)?);
     outdir::write(&a.out, &files)?;
 
     outln!("symptoms:");
-    for s in &sentences {
+    for s in &reported.sentences {
         outln!("  {s}");
     }
     outln!("ranking (each hypothesis alone; ΔBIC against the patch as it is, held-out error):");

@@ -6,7 +6,7 @@ use crate::args::{MethodArg, PatchArgs, Pots, RunSettings};
 use crate::output::Outputs;
 use crate::Exit;
 use anyhow::Context;
-use patchboard_engine::{BuildOptions, Machine, Method, PotMode, Run, RunConfig};
+use patchboard_engine::{BuildOptions, Machine, Method, PotMode, Run, RunConfig, RunRequest, RunRequestError};
 use patchboard_patch::diag::{clip, QUOTE_LIMIT};
 use patchboard_patch::Patch;
 
@@ -113,29 +113,19 @@ pub fn outputs(patch: &PatchArgs) -> Outputs {
 
 /// The run settings: the command line over the patch's `run:` defaults over the engine's.
 pub fn run_config(patch: &Patch, a: &RunSettings) -> anyhow::Result<RunConfig> {
-    let d = &patch.run;
-    let method = match a.method {
-        Some(MethodArg::Rk4) => Method::Rk4,
-        Some(MethodArg::Dopri) => Method::Dopri,
-        None => match d.method.as_deref() {
-            Some(m) => m.parse().map_err(|e: String| anyhow::anyhow!("{}: run.method: {e}", patch.file.display()))?,
-            None => Method::Rk4,
-        },
-    };
-    let defaults = RunConfig::default();
-    let cfg = RunConfig {
-        t_end: a.t_end.or(d.t_end).unwrap_or(defaults.t_end),
-        dt: a.dt.or(d.dt).unwrap_or(defaults.dt),
-        sample: a.sample.or(d.sample).unwrap_or(defaults.sample),
-        method,
-        halt_on_overload: a.halt_on_overload,
-        ..defaults
-    };
-    if let Err(e) = cfg.validate() {
-        errln!("error: {e}");
-        return Err(Exit(2).into());
+    let method = a.method.map(|m| match m {
+        MethodArg::Rk4 => Method::Rk4,
+        MethodArg::Dopri => Method::Dopri,
+    });
+    let asked = RunRequest { t_end: a.t_end, dt: a.dt, sample: a.sample, method, halt_on_overload: a.halt_on_overload };
+    match RunConfig::for_patch(patch, &asked) {
+        Ok(cfg) => Ok(cfg),
+        Err(RunRequestError::Method(m)) => Err(anyhow::anyhow!(m)),
+        Err(RunRequestError::Invalid(e)) => {
+            errln!("error: {e}");
+            Err(Exit(2).into())
+        }
     }
-    Ok(cfg)
 }
 
 /// Runs `machine` on `cfg`, the settings checked against its program first (a sample-hold's

@@ -102,9 +102,11 @@ impl Work<'_> {
                     ambiguous_with.push(r.hypothesis.id.clone());
                 }
             }
-            if let Some(other) = ambiguous_with.first() {
-                let ia = e.ranked.iter().position(|r| r.hypothesis.id == first.hypothesis.id).expect("ranked");
-                let ib = e.ranked.iter().position(|r| r.hypothesis.id == *other).expect("ranked");
+            // Both ranked (the first cause and its rivals come from the ranking); were one not, no
+            // experiment is computed rather than a panic.
+            let rank = |id: &str| e.ranked.iter().position(|r| r.hypothesis.id == id);
+            let pair = ambiguous_with.first().and_then(|other| Some((rank(&first.hypothesis.id)?, rank(other)?)));
+            if let Some((ia, ib)) = pair {
                 let mut model = |i: usize| match e.models[i].take() {
                     Some(m) => Ok(m),
                     None => self.model_of(std::slice::from_ref(&e.ranked[i].hypothesis)),

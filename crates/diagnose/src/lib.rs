@@ -39,6 +39,7 @@ pub mod optimise;
 pub mod reading;
 pub mod recordings;
 pub mod report;
+pub mod reported;
 mod rivals;
 pub mod screen;
 pub mod select;

@@ -92,7 +92,52 @@ pub enum RunError {
     TooManySteps { t: f64, steps: usize },
 }
 
+/// What a caller asks of a run; each setting left `None` falls to the patch's `run:` defaults,
+/// then to the engine's.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct RunRequest {
+    pub t_end: Option<f64>,
+    pub dt: Option<f64>,
+    pub sample: Option<f64>,
+    pub method: Option<Method>,
+    pub halt_on_overload: bool,
+}
+
+/// Why a patch's run settings cannot be made: its `run.method` is no method, or the settings are
+/// out of bounds.
+#[derive(Debug, thiserror::Error)]
+pub enum RunRequestError {
+    #[error("{0}")]
+    Method(String),
+    #[error("{0}")]
+    Invalid(RunError),
+}
+
 impl RunConfig {
+    /// The settings of a run of `patch`: `asked` over the patch's `run:` defaults over the
+    /// engine's, validated.
+    pub fn for_patch(patch: &patchboard_patch::Patch, asked: &RunRequest) -> Result<RunConfig, RunRequestError> {
+        let d = &patch.run;
+        let method = match (asked.method, d.method.as_deref()) {
+            (Some(m), _) => m,
+            (None, Some(m)) => m
+                .parse()
+                .map_err(|e: String| RunRequestError::Method(format!("{}: run.method: {e}", patch.file.display())))?,
+            (None, None) => Method::Rk4,
+        };
+        let defaults = RunConfig::default();
+        let cfg = RunConfig {
+            t_end: asked.t_end.or(d.t_end).unwrap_or(defaults.t_end),
+            dt: asked.dt.or(d.dt).unwrap_or(defaults.dt),
+            sample: asked.sample.or(d.sample).unwrap_or(defaults.sample),
+            method,
+            halt_on_overload: asked.halt_on_overload,
+            ..defaults
+        };
+        cfg.validate().map_err(RunRequestError::Invalid)?;
+        Ok(cfg)
+    }
+
     pub fn validate(&self) -> Result<(), RunError> {
         let bad = |m: String| Err(RunError::Config(m));
         let n = crate::recorder::shortest; // 1e-300, not three hundred zeros

@@ -41,7 +41,7 @@ mod solver;
 mod tape;
 
 pub use build::{Input, PotMode};
-pub use config::{Method, RunConfig, RunError};
+pub use config::{Method, RunConfig, RunError, RunRequest, RunRequestError};
 pub use machine::{BuildOptions, Machine};
 pub use overload::{Overload, Peak};
 pub use program::{Modes, Program};

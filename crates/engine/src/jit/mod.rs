@@ -147,12 +147,16 @@ impl Native {
         };
         Some(Native { code, consts: l.numbers })
     }
+}
 
+/// The program's native evaluation (`Program::eval`, `live`, `within`, `rk4_step`, `end` call
+/// these when the program has native code).
+impl NativeCode for Native {
     /// Evaluates `p` natively (every signal when `full`, else the rates and what called-back
     /// blocks read); the buffers are sized for it (checked by `Program::eval`).
     #[inline]
     #[allow(clippy::too_many_arguments)]
-    pub fn eval(
+    fn eval(
         &self,
         p: &Program,
         full: bool,
@@ -184,7 +188,7 @@ impl Native {
 
     /// The modes the signals call for (`Program::live`): written to `out`, sized for `p`;
     /// true when any differs from `now`.
-    pub fn live(&self, p: &Program, x: &[f64], v: &[f64], now: &Modes, out: &mut Modes) -> bool {
+    fn live(&self, p: &Program, x: &[f64], v: &[f64], now: &Modes, out: &mut Modes) -> bool {
         let frame = Frame {
             x: x.as_ptr(),
             v: v.as_ptr() as *mut f64,
@@ -201,19 +205,17 @@ impl Native {
 
     /// Whether every amplifier of `p` is within ±1 in `v` and every watched input within its
     /// range (sized for `p`; a NaN is not).
-    pub fn within(&self, p: &Program, v: &[f64]) -> bool {
+    fn within(&self, p: &Program, v: &[f64]) -> bool {
         let frame = Frame { v: v.as_ptr() as *mut f64, ..Frame::new(p, &self.consts) };
         // SAFETY: the check reads only the amplifiers' signals, every one below `v.len()`
         // (the program's signal count, checked by the caller).
         unsafe { (self.code.within)(&frame) != 0 }
     }
-}
 
-impl Native {
     /// A whole RK4 step (`solver::rk4_step`) from (t, x0) with rates `k1` over `h` (machine
     /// time) into `x1`; `v` is scratch. Buffers sized for `p` (checked by the caller).
     #[allow(clippy::too_many_arguments)]
-    pub fn step(
+    fn step(
         &self,
         p: &Program,
         t: f64,
@@ -246,7 +248,7 @@ impl Native {
     /// At a step's end: the whole evaluation into `v` and `dx`, then the modes the signals
     /// call for into `out`. Returns (modes differ from `modes`, every amplifier within ±1).
     #[allow(clippy::too_many_arguments)]
-    pub fn end(
+    fn end(
         &self,
         p: &Program,
         tp: f64,
@@ -311,55 +313,4 @@ extern "C" {
 #[cfg(not(all(target_os = "linux", target_env = "gnu")))]
 pub(crate) unsafe extern "C" fn sincos(_: f64, _: *mut f64, _: *mut f64) {
     unreachable!("no sine and cosine are fused on this host")
-}
-/// What the program calls: the inherent methods above, by name.
-impl NativeCode for Native {
-    fn eval(
-        &self,
-        p: &Program,
-        full: bool,
-        tp: f64,
-        pp: f64,
-        x: &[f64],
-        v: &mut [f64],
-        dx: &mut [f64],
-        modes: &Modes,
-        held: &[f64],
-    ) {
-        Native::eval(self, p, full, tp, pp, x, v, dx, modes, held)
-    }
-    fn live(&self, p: &Program, x: &[f64], v: &[f64], now: &Modes, out: &mut Modes) -> bool {
-        Native::live(self, p, x, v, now, out)
-    }
-    fn step(
-        &self,
-        p: &Program,
-        t: f64,
-        h: f64,
-        x0: &[f64],
-        k1: &[f64],
-        x1: &mut [f64],
-        v: &mut [f64],
-        modes: &Modes,
-        held: &[f64],
-    ) {
-        Native::step(self, p, t, h, x0, k1, x1, v, modes, held)
-    }
-    fn end(
-        &self,
-        p: &Program,
-        tp: f64,
-        pp: f64,
-        x: &[f64],
-        v: &mut [f64],
-        dx: &mut [f64],
-        modes: &Modes,
-        held: &[f64],
-        out: &mut Modes,
-    ) -> (bool, bool) {
-        Native::end(self, p, tp, pp, x, v, dx, modes, held, out)
-    }
-    fn within(&self, p: &Program, v: &[f64]) -> bool {
-        Native::within(self, p, v)
-    }
 }
