@@ -2,15 +2,43 @@
 //! and the patch board drawn as a schematic.
 
 use crate::support::{load, patches, root};
-use patchboard_plot::{clip, Bars, Chart, Format, Lane, PlotError, Trace, XyChart, XyPlot, XyTrace};
+use patchboard_engine::board::Board;
+use patchboard_patch::Patch;
+use patchboard_plot::{
+    clip, Bars, Chart, Edge, Format, Lane, Node, PlotError, Schematic, Symbol, Trace, XyChart, XyPlot, XyTrace,
+};
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
-#[path = "../crates/cli/src/draw.rs"]
-mod draw;
 mod outputs;
 mod scaling_report;
 mod sweep;
+
+/// The board as the plot crate's schematic, as `patchboard draw` hands it over.
+fn schematic(patch: &Patch, base: Option<&Patch>, title: &str) -> Schematic {
+    let board = Board::of(patch, base);
+    Schematic {
+        title: title.into(),
+        caption: board.caption,
+        nodes: board
+            .parts
+            .into_iter()
+            .map(|p| {
+                let n = Node {
+                    inside: p.look.inside,
+                    lines: p.look.lines,
+                    ..Node::new(p.id, Symbol::named(p.look.symbol))
+                };
+                n.highlighted(p.highlighted)
+            })
+            .collect(),
+        edges: board
+            .wires
+            .into_iter()
+            .map(|w| Edge { label: w.label, ..Edge::new(w.from, w.to) }.highlighted(w.highlighted))
+            .collect(),
+    }
+}
 
 fn patchboard(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_patchboard")).args(args).current_dir(root()).output().expect("the binary runs")
@@ -68,7 +96,7 @@ fn every_input_port_of_every_kind_is_drawn_as_a_wire() {
         let machine = patchboard_engine::Machine::build(&patch, &patchboard_engine::BuildOptions::default()).unwrap();
         let mut want: Vec<(String, String)> =
             machine.wires().into_iter().map(|(a, b)| (a.to_string(), b.to_string())).collect();
-        let schematic = draw::schematic(&patch, None, "ports");
+        let schematic = schematic(&patch, None, "ports");
         let mut drawn: Vec<(String, String)> = schematic
             .edges
             .iter()
@@ -85,7 +113,7 @@ fn every_input_port_of_every_kind_is_drawn_as_a_wire() {
 fn every_component_of_figure_4_is_drawn_once_and_no_two_overlap() {
     let patch = load(&fig4(), &[], &[]);
     assert_eq!(patch.components.len(), 86);
-    let schematic = draw::schematic(&patch, None, "Figure 4");
+    let schematic = schematic(&patch, None, "Figure 4");
     let mut ids: Vec<&str> = schematic.nodes.iter().map(|n| n.id.as_str()).collect();
     let mut want: Vec<&str> = patch.components.iter().map(|c| c.id.as_str()).collect();
     ids.sort_unstable();
@@ -123,7 +151,7 @@ fn every_component_of_figure_4_is_drawn_once_and_no_two_overlap() {
 fn the_figure_10_and_16_mods_are_highlighted_on_figure_4() {
     let highlighted = |m: &str| {
         let (patch, base) = fig4_with(m);
-        let s = draw::schematic(&patch, Some(&base), "");
+        let s = schematic(&patch, Some(&base), "");
         let mut on: Vec<String> = s.nodes.iter().filter(|n| n.highlighted).map(|n| n.id.clone()).collect();
         on.sort();
         let mut wires: Vec<(String, String)> =

@@ -48,6 +48,10 @@ fn check(a: &CheckArgs) -> anyhow::Result<u8> {
         if let Some(why) = machine.program().interpreted() {
             outln!("evaluations are interpreted, not compiled to native code: {why} (the same numbers, slower)");
         }
+        let back: Vec<String> = machine.called_back().iter().map(|(id, kind)| format!("{id} ({kind})")).collect();
+        if !back.is_empty() {
+            outln!("native code calls the interpreter back for {}: {}", back.len(), back.join(", "));
+        }
         outln!("evaluation order (integrators are states, updated last):");
         for (i, (id, kind)) in machine.order().enumerate() {
             outln!("{:>4}  {id:<14} {kind}", i + 1);

@@ -1,6 +1,7 @@
 //! Reading one patched component into a typed block: its inputs and its settings, each
 //! mistake a located diagnostic.
 
+use crate::signal::Term;
 use patchboard_patch::expr::Expr;
 use patchboard_patch::fields::{check_keys, number};
 use patchboard_patch::yaml::Node;
@@ -75,11 +76,14 @@ pub struct Ctx<'a> {
     /// Every run input and parameter the component's numbers were read from: what a change
     /// must rebuild.
     pub used: Vec<String>,
+    /// Every wire the builder read, in order: the block's [`Term`]s number them (`src`) until
+    /// the machine resolves each to the component it names.
+    pub wires: Vec<Input>,
 }
 
 impl<'a> Ctx<'a> {
     pub fn new(scope: Scope<'a>, component: &'a Component, pots: PotMode, diags: &'a mut Diagnostics) -> Self {
-        Ctx { scope, component, pots, dial: None, diags, used: Vec::new() }
+        Ctx { scope, component, pots, dial: None, diags, used: Vec::new(), wires: Vec::new() }
     }
 
     pub fn id(&self) -> &str {
@@ -109,8 +113,15 @@ impl<'a> Ctx<'a> {
         check_keys(&node, known, &what, Some(&self.component.id), self.diags);
     }
 
+    /// A wire read: its term, numbered among the wires until the machine resolves it.
+    fn wire(&mut self, input: Input) -> Term {
+        let term = Term { src: self.wires.len() as u32, gain: input.gain };
+        self.wires.push(input);
+        term
+    }
+
     /// A list of inputs under `inputs` (or a single one under `input`); `min` are required.
-    pub fn inputs(&mut self, min: usize) -> Vec<Input> {
+    pub fn inputs(&mut self, min: usize) -> Vec<Term> {
         let mut nodes: Vec<&Node> = Vec::new();
         if let Some(n) = self.component.field("input") {
             nodes.push(n);
@@ -125,7 +136,7 @@ impl<'a> Ctx<'a> {
         let mut unreadable = false;
         for n in nodes {
             match Input::parse(n) {
-                Ok(i) => out.push(i),
+                Ok(i) => out.push(self.wire(i)),
                 Err(d) => {
                     unreadable = true;
                     self.diags.push(d.component(self.component.id.clone()));
@@ -150,10 +161,10 @@ impl<'a> Ctx<'a> {
     }
 
     /// One required input under `key` (a named port such as a switch's `control`).
-    pub fn port(&mut self, key: &str) -> Option<Input> {
+    pub fn port(&mut self, key: &str) -> Option<Term> {
         match self.component.field(key) {
             Some(n) => match Input::parse(n) {
-                Ok(i) => Some(i),
+                Ok(i) => Some(self.wire(i)),
                 Err(d) => {
                     self.diags.push(d.component(self.component.id.clone()));
                     None

@@ -23,11 +23,12 @@
 //! assert!((x.last().unwrap() - (-1.0f64).exp()).abs() < 1e-9); // ẋ = −x, x(0) = 1
 //! ```
 
+pub mod board;
 pub mod build;
 pub mod components;
 pub mod config;
 mod dopri;
-mod jit;
+pub mod jit;
 pub mod machine;
 pub mod overload;
 pub mod program;
@@ -37,6 +38,7 @@ mod rk4;
 mod run;
 pub mod scaling;
 pub mod settings;
+pub mod signal;
 mod sim;
 mod solver;
 mod tape;

@@ -8,8 +8,8 @@
 //! lowers again; nothing is parsed or sorted again (`settings.rs`).
 
 use crate::build::{Ctx, Input, PotMode};
-use crate::components::{Block, Term, KINDS};
-use crate::program::{Guard, Hold, Program, Range};
+use crate::components::{self, Component, Integrator, Lowering, Potentiometer, Summer, Term, KINDS};
+use crate::program::Program;
 use patchboard_patch::{closest, Diagnostic, Diagnostics, Parameters, Patch, Pen, RunInput};
 use petgraph::algo::{tarjan_scc, toposort};
 use petgraph::graph::{DiGraph, NodeIndex};
@@ -59,6 +59,9 @@ pub(crate) struct Plan {
     pub codes: crate::jit::Codes,
 }
 
+/// A block as its builder made it, and the wires its terms number.
+type Built = (Box<dyn Component>, Vec<Input>);
+
 /// A validated, compiled patch, ready to run any number of times, with live settings.
 #[derive(Debug, Clone)]
 pub struct Machine {
@@ -69,7 +72,7 @@ pub struct Machine {
     /// Pot dials set from outside, by component index.
     pub(crate) dials: BTreeMap<u32, f64>,
     /// Every component as built from the present numbers, wires resolved.
-    pub(crate) blocks: Vec<Block<Term>>,
+    pub(crate) blocks: Vec<Box<dyn Component>>,
     pub(crate) program: Program,
     pub name: String,
 }
@@ -78,7 +81,7 @@ impl Machine {
     /// Validates and compiles; every mistake comes back at once.
     pub fn build(patch: &Patch, options: &BuildOptions) -> Result<Machine, Diagnostics> {
         let mut diags = Diagnostics::default();
-        let mut built: Vec<Option<Block<Input>>> = Vec::with_capacity(patch.components.len());
+        let mut built: Vec<Option<Built>> = Vec::with_capacity(patch.components.len());
         let mut deps = Vec::with_capacity(patch.components.len());
         for component in &patch.components {
             let Some(kind) = KINDS.iter().find(|k| k.name == component.kind) else {
@@ -97,7 +100,8 @@ impl Machine {
                 continue;
             };
             let mut ctx = Ctx::new(patch.scope(), component, options.pots, &mut diags);
-            built.push((kind.build)(&mut ctx));
+            let block = (kind.build)(&mut ctx);
+            built.push(block.map(|b| (b, std::mem::take(&mut ctx.wires))));
             let mut used = ctx.used;
             used.sort_unstable();
             used.dedup();
@@ -108,7 +112,7 @@ impl Machine {
             patch.components.iter().enumerate().map(|(i, c)| (c.id.clone(), i as u32)).collect();
         let ids = || patch.components.iter().map(|c| c.id.as_str());
         for (c, block) in patch.components.iter().zip(&built) {
-            for input in block.iter().flat_map(|b| b.inputs()) {
+            for input in block.iter().flat_map(|(_, wires)| wires) {
                 if !index.contains_key(input.source.as_str()) {
                     let mut d = Diagnostic::new(
                         input.location.clone(),
@@ -147,10 +151,12 @@ impl Machine {
         if !diags.is_empty() {
             return Err(diags.into_result(()).unwrap_err());
         }
-        let resolve = |i: Input| Term { src: index[i.source.as_str()], gain: i.gain };
-        let mut blocks: Vec<Block<Term>> = built
+        let mut blocks: Vec<Box<dyn Component>> = built
             .into_iter()
-            .map(|b| b.expect("no diagnostics, so every block was built").map(&mut { resolve }))
+            .map(|b| {
+                let (block, wires) = b.expect("no diagnostics, so every block was built");
+                resolve(block, &wires, &index)
+            })
             .collect();
         link_feedback_pots(patch, &mut blocks, &index).map_err(|d| d.into_result(()).unwrap_err())?;
         let order = evaluation_order(patch, &blocks).map_err(Diagnostics::from)?;
@@ -197,6 +203,11 @@ impl Machine {
         })
     }
 
+    /// `(id, kind)` of every block native code calls the interpreter back for.
+    pub fn called_back(&self) -> Vec<(&str, &str)> {
+        self.program.called_back().into_iter().map(|s| (self.id(s), self.kind(s))).collect()
+    }
+
     pub fn pens(&self) -> impl Iterator<Item = &Pen> {
         self.plan.pens.iter().map(|(p, _)| p)
     }
@@ -208,10 +219,7 @@ impl Machine {
             .components
             .iter()
             .zip(&self.blocks)
-            .filter_map(|(c, b)| match b {
-                Block::Potentiometer(p) => Some((c.id.clone(), p.setting)),
-                _ => None,
-            })
+            .filter_map(|(c, b)| b.as_any().downcast_ref::<Potentiometer>().map(|p| (c.id.clone(), p.setting)))
             .collect()
     }
 
@@ -255,33 +263,45 @@ impl Machine {
     }
 }
 
+/// The block with each of its wires (numbered as its builder read them) resolved to the
+/// signal of the component it names (every name known: checked before).
+pub(crate) fn resolve(
+    mut block: Box<dyn Component>,
+    wires: &[Input],
+    index: &HashMap<String, u32>,
+) -> Box<dyn Component> {
+    for t in block.inputs_mut() {
+        t.src = index[wires[t.src as usize].source.as_str()];
+    }
+    block
+}
+
 /// A summer with `feedback: POT` divides by that pot's setting; the pot must take the
 /// summer's output as its input, as it does on the board.
 pub(crate) fn link_feedback_pots(
     patch: &Patch,
-    blocks: &mut [Block<Term>],
+    blocks: &mut [Box<dyn Component>],
     index: &HashMap<String, u32>,
 ) -> Result<(), Diagnostics> {
     let mut diags = Diagnostics::default();
     for i in 0..blocks.len() {
-        let Block::Summer(s) = &blocks[i] else { continue };
+        let Some(s) = blocks[i].as_any().downcast_ref::<Summer>() else { continue };
         let Some((pot, at)) = s.feedback.clone() else { continue };
         let me = &patch.components[i].id;
-        let setting = match index.get(pot.as_str()).map(|&j| &blocks[j as usize]) {
-            Some(Block::Potentiometer(p)) if p.input.src == i as u32 && p.setting > 0.0 => Ok(p.setting),
-            Some(Block::Potentiometer(p)) if p.input.src != i as u32 => Err(format!(
+        let pot_block = index.get(pot.as_str()).map(|&j| blocks[j as usize].as_any().downcast_ref::<Potentiometer>());
+        let setting = match pot_block {
+            Some(Some(p)) if p.input.src == i as u32 && p.setting > 0.0 => Ok(p.setting),
+            Some(Some(p)) if p.input.src != i as u32 => Err(format!(
                 "feedback pot `{pot}` takes its input from `{}`, not from this summer",
                 patch.components[p.input.src as usize].id
             )),
-            Some(Block::Potentiometer(_)) => {
-                Err(format!("feedback pot `{pot}` is set to 0: the amplifier would have no feedback"))
-            }
-            Some(_) => Err(format!("feedback `{pot}` is not a pot")),
+            Some(Some(_)) => Err(format!("feedback pot `{pot}` is set to 0: the amplifier would have no feedback")),
+            Some(None) => Err(format!("feedback `{pot}` is not a pot")),
             None => Err(format!("feedback pot `{pot}` names no component of the patch")),
         };
         match setting {
             Ok(a) => {
-                if let Block::Summer(s) = &mut blocks[i] {
+                if let Some(s) = blocks[i].as_any_mut().downcast_mut::<Summer>() {
                     s.scale = 1.0 / a;
                 }
             }
@@ -297,7 +317,7 @@ pub(crate) fn link_feedback_pots(
 
 /// Topological order of the blocks whose outputs follow their inputs at once; a cycle among
 /// them is an algebraic loop, reported with every component on it.
-fn evaluation_order(patch: &Patch, blocks: &[Block<Term>]) -> Result<Vec<u32>, Diagnostic> {
+fn evaluation_order(patch: &Patch, blocks: &[Box<dyn Component>]) -> Result<Vec<u32>, Diagnostic> {
     let mut g: DiGraph<u32, ()> = DiGraph::with_capacity(blocks.len(), blocks.len() * 2);
     let nodes: Vec<NodeIndex> = (0..blocks.len() as u32).map(|i| g.add_node(i)).collect();
     for (i, b) in blocks.iter().enumerate() {
@@ -308,11 +328,9 @@ fn evaluation_order(patch: &Patch, blocks: &[Block<Term>]) -> Result<Vec<u32>, D
         }
     }
     match toposort(&g, None) {
-        Ok(sorted) => Ok(sorted
-            .into_iter()
-            .map(|n| g[n])
-            .filter(|&i| !matches!(blocks[i as usize], Block::Integrator(_)))
-            .collect()),
+        Ok(sorted) => {
+            Ok(sorted.into_iter().map(|n| g[n]).filter(|&i| !blocks[i as usize].as_any().is::<Integrator>()).collect())
+        }
         Err(cycle) => {
             let at = g[cycle.node_id()];
             let scc = tarjan_scc(&g).into_iter().find(|s| s.iter().any(|n| g[*n] == at)).unwrap_or_default();
@@ -335,24 +353,9 @@ fn evaluation_order(patch: &Patch, blocks: &[Block<Term>]) -> Result<Vec<u32>, D
 /// overload, and a unit inverter overloads exactly when its input does). Which blocks fold is
 /// decided by the structure alone, never by a number, so a setting never changes the
 /// program's shape.
-fn folding(blocks: &[Block<Term>], keep: &[bool]) -> Vec<Option<Term>> {
-    let mut alias: Vec<Option<Term>> = blocks
-        .iter()
-        .enumerate()
-        .map(|(i, b)| match b {
-            _ if keep[i] => None,
-            Block::Potentiometer(p) => Some(Term { src: p.input.src, gain: p.input.gain * p.setting }),
-            Block::Summer(s)
-                if s.inputs.len() == 1
-                    && s.feedback.is_none()
-                    && s.limits.is_none()
-                    && s.inputs[0].gain.abs() == 1.0 =>
-            {
-                Some(Term { src: s.inputs[0].src, gain: -s.inputs[0].gain })
-            }
-            _ => None,
-        })
-        .collect();
+fn folding(blocks: &[Box<dyn Component>], keep: &[bool]) -> Vec<Option<Term>> {
+    let mut alias: Vec<Option<Term>> =
+        blocks.iter().enumerate().map(|(i, b)| if keep[i] { None } else { b.alias() }).collect();
     // Resolve chains (pot → pot → inverter …); the graph is acyclic among these.
     for i in 0..alias.len() {
         let mut guard = 0;
@@ -371,117 +374,70 @@ fn folding(blocks: &[Block<Term>], keep: &[bool]) -> Vec<Option<Term>> {
 
 /// Folds pots and inverters into gains, lays the blocks out flat and gives the program its
 /// native code (compiled once per shape the machine's program takes).
-pub(crate) fn lower(blocks: &[Block<Term>], plan: &Plan, time_scale: f64) -> Program {
+pub(crate) fn lower(blocks: &[Box<dyn Component>], plan: &Plan, time_scale: f64) -> Program {
     let alias = folding(blocks, &plan.keep);
-    let mut fold = |t: Term| match alias[t.src as usize] {
-        Some(a) => Term { src: a.src, gain: t.gain * a.gain },
-        None => t,
+    let fold = |b: &mut dyn Component| {
+        for t in b.inputs_mut() {
+            if let Some(a) = alias[t.src as usize] {
+                *t = Term { src: a.src, gain: t.gain * a.gain };
+            }
+        }
     };
-    let mut program = Program {
-        ops: Vec::with_capacity(plan.order.len()),
-        states: Vec::new(),
-        guards: Vec::new(),
-        holds: Vec::new(),
-        held_len: 0,
-        ranges: Vec::new(),
-        instant_work: false,
-        signals: blocks.len(),
-        amplifiers: Vec::new(),
-        breaks: Vec::new(),
-        time_scale,
-        native: Err("not lowered yet".into()),
-    };
+    let mut states = Vec::new();
+    let mut amplifiers = Vec::new();
     for (i, b) in blocks.iter().enumerate() {
         if alias[i].is_some() {
             continue;
         }
-        if let Block::Integrator(integ) = b {
-            let Block::Integrator(folded) = Block::Integrator(integ.clone()).map(&mut fold) else { unreachable!() };
-            program.states.push((i as u32, folded));
+        if let Some(integ) = b.as_any().downcast_ref::<Integrator>() {
+            let mut integ = integ.clone();
+            fold(&mut integ);
+            states.push((i as u32, integ));
         }
         if b.can_overload() {
-            program.amplifiers.push(i as u32);
+            amplifiers.push(i as u32);
         }
     }
+    let mut l = Lowering::default();
+    let mut ops = Vec::with_capacity(plan.order.len());
     for &i in &plan.order {
-        if alias[i as usize].is_some() {
-            continue; // folded away
+        if alias[i as usize].is_none() {
+            let mut b = blocks[i as usize].clone();
+            fold(&mut *b);
+            b.lower(i, &mut l);
+            ops.push((i, b));
         }
-        let mut b = blocks[i as usize].clone().map(&mut fold);
-        let slot = program.guards.len() as u32;
-        let held = program.held_len as u32;
-        match &mut b {
-            Block::Comparator(c) => {
-                c.slot = slot;
-                program.guards.push((i, Guard::Comparator(c.inputs.clone())));
-            }
-            Block::Relay(r) => {
-                r.slot = slot;
-                program.guards.push((i, Guard::Relay { inputs: r.inputs.clone(), on: r.on, off: r.off }));
-            }
-            Block::Logic(l) => {
-                l.slot = slot;
-                program.guards.push((i, Guard::Logic { gate: l.gate, inputs: l.inputs.clone() }));
-            }
-            Block::FlipFlop(f) => {
-                f.slot = slot;
-                program.guards.push((i, Guard::FlipFlop { set: f.set, reset: f.reset, initial: f.initial }));
-            }
-            Block::TrackHold(h) => {
-                h.slot = slot;
-                h.hold = held;
-                program.guards.push((i, Guard::Track { control: h.control }));
-                program.holds.push(Hold::Track { input: h.input, switch: slot, slot: held });
-                program.held_len += 1;
-            }
-            Block::SampleHold(h) => {
-                h.slot = held;
-                program.holds.push(Hold::Sample { input: h.input, period: h.period, slot: held });
-                program.held_len += 1;
-            }
-            Block::Backlash(h) => {
-                h.slot = held;
-                program.holds.push(Hold::Backlash { input: h.input, half: h.half, slot: held });
-                program.held_len += 1;
-            }
-            Block::Delay(d) => {
-                d.slot = held;
-                program.holds.push(Hold::Delay { input: d.input, delay: d.delay, slot: held });
-                program.held_len += crate::components::delay::HELD;
-            }
-            Block::Command(c) => program.breaks.extend(c.function.breaks()),
-            _ => {}
-        }
-        let range = match &b {
-            Block::Function(f) => f.function.range().map(|(lo, hi)| (f.input, lo, hi)),
-            Block::SinCos(s) => Some((s.input, -1.0, 1.0)),
-            _ => None,
-        };
-        if let Some((input, lo, hi)) = range {
-            program.ranges.push(Range { signal: i, input, lo, hi });
-        }
-        program.ops.push((i, b));
     }
     // The integrators' mode controls, after the blocks' switches.
-    for (i, integ) in &mut program.states {
-        for (mode, ic) in [(&mut integ.ic_control, true), (&mut integ.hold, false)] {
-            if let Some((control, slot)) = mode {
-                *slot = program.guards.len() as u32;
-                program.guards.push((*i, Guard::Mode { control: *control, ic }));
-            }
+    for (i, integ) in &mut states {
+        integ.lower_modes(*i, &mut l);
+    }
+    let Lowering { guards, holds, held_len, ranges, mut breaks } = l;
+    // A delayed jump arrives τ after the jump; the delayed start arrives at τ.
+    let jumps = breaks.clone();
+    for h in &holds {
+        if let components::Hold::Delay { delay: tau, .. } = h {
+            breaks.push(*tau);
+            breaks.extend(jumps.iter().map(|b| b + tau));
         }
     }
-    // A delayed jump arrives τ after the jump; the delayed start arrives at τ.
-    let delays: Vec<f64> = program.delays().map(|(_, tau, _)| tau).collect();
-    let jumps = program.breaks.clone();
-    for tau in delays {
-        program.breaks.push(tau);
-        program.breaks.extend(jumps.iter().map(|b| b + tau));
-    }
-    program.instant_work =
-        !program.holds.is_empty() || program.states.iter().any(|(_, integ)| integ.ic_control.is_some());
-    program.breaks.sort_by(f64::total_cmp);
-    program.breaks.dedup();
+    breaks.sort_by(f64::total_cmp);
+    breaks.dedup();
+    let instant_work = !holds.is_empty() || states.iter().any(|(_, integ)| integ.ic_control.is_some());
+    let mut program = Program {
+        ops,
+        states,
+        guards,
+        holds,
+        held_len,
+        ranges,
+        instant_work,
+        signals: blocks.len(),
+        amplifiers,
+        breaks,
+        time_scale,
+        native: Err("not lowered yet".into()),
+    };
     program.native = match plan.options.interpreted() {
         Some(why) => Err(why.into()),
         None => crate::jit::Native::for_program(&program, &plan.codes)

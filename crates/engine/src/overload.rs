@@ -56,11 +56,11 @@ pub(crate) struct Lamps {
     /// Per amplifier: (signal, first, peak, peak_at), `first` NaN while unlit.
     lit: Vec<(u32, f64, f64, f64)>,
     /// Per input range: the range, first, the input furthest out, how far, and when.
-    ranges: Vec<(crate::program::Range, f64, f64, f64, f64)>,
+    ranges: Vec<(crate::components::Range, f64, f64, f64, f64)>,
 }
 
 impl Lamps {
-    pub fn new(amplifiers: &[u32], ranges: &[crate::program::Range]) -> Self {
+    pub fn new(amplifiers: &[u32], ranges: &[crate::components::Range]) -> Self {
         let bound = amplifiers.iter().map(|&s| s as usize + 1).max().unwrap_or(0);
         Lamps {
             signals: amplifiers.to_vec(),

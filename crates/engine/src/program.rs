@@ -7,39 +7,16 @@
 //! for; where they differ from the held ones, a mode changes within the step, and the run
 //! locates the instant (on both methods), so a switch does not depend on the step size.
 
-use crate::components::{sum, Block, Integrator, Term};
+use crate::components::{At, Component, Guard, Hold, Integrator, Range};
+use crate::signal::Term;
 use std::sync::Arc;
 
 /// One block's output from the signals before it (the interpreter's step, and what native
 /// code calls for the blocks it does not inline). `tp`, `pp`: problem time and the time whose
 /// command pieces hold.
 #[inline(always)]
-pub(crate) fn op_value(op: &Block<Term>, tp: f64, pp: f64, v: &[f64], sw: &[f64], held: &[f64]) -> f64 {
-    match op {
-        Block::Potentiometer(p) => p.setting * p.input.read(v),
-        Block::Summer(s) => s.eval(v),
-        Block::Constant(c) => c.value,
-        Block::Command(c) => c.eval(tp, pp),
-        Block::Multiplier(m) => m.eval(v),
-        Block::Divider(d) => d.eval(v),
-        Block::Function(f) => f.eval(v),
-        Block::Limiter(l) => l.eval(v),
-        Block::DeadZone(d) => d.eval(v),
-        Block::Comparator(c) => sw[c.slot as usize],
-        Block::Switch(s) => s.eval(v),
-        Block::SinCos(s) => s.eval(v),
-        Block::TrackHold(h) => h.eval(v, sw, held),
-        Block::SampleHold(h) => h.eval(held),
-        Block::SSurface(c) => c.eval(v),
-        Block::Relay(r) => sw[r.slot as usize],
-        Block::Delay(d) => d.eval(tp, pp, held),
-        Block::Backlash(b) => b.eval(v, held),
-        Block::Noise(n) => n.eval(tp),
-        Block::Logic(l) => sw[l.slot as usize],
-        Block::FlipFlop(f) => sw[f.slot as usize],
-        Block::Select(s) => s.eval(v),
-        Block::Integrator(_) => unreachable!("integrators are states, not ops"),
-    }
+pub(crate) fn op_value(op: &dyn Component, tp: f64, pp: f64, v: &[f64], sw: &[f64], held: &[f64]) -> f64 {
+    op.value(&At { tp, pp, v, sw, held })
 }
 
 /// The discrete modes: one *switch* per comparator, relay, logic gate, flip-flop and
@@ -52,80 +29,14 @@ pub struct Modes {
     pub stops: Vec<i8>,
 }
 
-/// What decides a switch.
-#[derive(Debug, Clone, PartialEq)]
-pub(crate) enum Guard {
-    /// +1 while Σ gᵢ·uᵢ > 0, else −1.
-    Comparator(Vec<Term>),
-    /// +1 once the sum rises above `on`, −1 once it falls below `off`, unchanged between.
-    Relay { inputs: Vec<Term>, on: f64, off: f64 },
-    /// Tracks (+1) while the control is positive.
-    Track { control: Term },
-    /// An integrator's IC (`ic: true`) or HOLD mode, on (+1) while the control is positive.
-    Mode { control: Term, ic: bool },
-    /// A logic gate's output.
-    Logic { gate: crate::components::Gate, inputs: Vec<Term> },
-    /// A flip-flop: +1 once `set` is positive, −1 once `reset` is (reset first), unchanged
-    /// otherwise; `initial` at the start.
-    FlipFlop { set: Term, reset: Term, initial: f64 },
-}
-
-impl Guard {
-    /// The switch's value the signals call for, given the present one.
-    #[inline]
-    fn decide(&self, v: &[f64], now: f64) -> f64 {
-        let sign = |s: f64| if s > 0.0 { 1.0 } else { -1.0 };
-        match self {
-            Guard::Comparator(terms) => sign(sum(terms, v)),
-            Guard::Relay { inputs, on, off } => crate::components::relay::decide(sum(inputs, v), *on, *off, now),
-            Guard::Track { control } | Guard::Mode { control, .. } => sign(control.read(v)),
-            Guard::Logic { gate, inputs } => crate::components::logic::decide(*gate, inputs, v),
-            Guard::FlipFlop { set, reset, .. } => crate::components::flip_flop::decide(set.read(v), reset.read(v), now),
-        }
-    }
-
-    /// The switch's value before the run settles it.
-    fn initial(&self) -> f64 {
-        match self {
-            Guard::FlipFlop { initial, .. } => *initial,
-            _ => -1.0,
-        }
-    }
-}
-
-/// A value a block carries from instant to instant, outside the integrators, at `slot` of
-/// the held values.
-#[derive(Debug, Clone, PartialEq)]
-pub(crate) enum Hold {
-    /// A track-hold's held value: it follows the input while its switch tracks.
-    Track { input: Term, switch: u32, slot: u32 },
-    /// A sample-hold: the input at every multiple of `period` (problem time).
-    Sample { input: Term, period: f64, slot: u32 },
-    /// A backlash's output, taken at every instant.
-    Backlash { input: Term, half: f64, slot: u32 },
-    /// A delay: its input's history is kept by the run, which lays the cubic for each step
-    /// out at `slot` (`components::delay::HELD` numbers); `delay` in problem time.
-    Delay { input: Term, delay: f64, slot: u32 },
-}
-
-/// An input range a block must be driven within (else its overload lamp lights): the block's
-/// signal, its input, and the range.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub(crate) struct Range {
-    pub signal: u32,
-    pub input: Term,
-    pub lo: f64,
-    pub hi: f64,
-}
-
 #[derive(Debug, Clone)]
 pub struct Program {
     /// Algebraic blocks in evaluation order, each with the signal it writes.
-    pub(crate) ops: Vec<(u32, Block<Term>)>,
+    pub(crate) ops: Vec<(u32, Box<dyn Component>)>,
     /// Integrators: the signal each drives, and its inputs.
-    pub(crate) states: Vec<(u32, Integrator<Term>)>,
+    pub(crate) states: Vec<(u32, Integrator)>,
     /// Per switch slot: the signal of its block and what decides it.
-    pub(crate) guards: Vec<(u32, Guard)>,
+    pub(crate) guards: Vec<(u32, Box<dyn Guard>)>,
     pub(crate) holds: Vec<Hold>,
     /// How many numbers the holds keep (a delay keeps several).
     pub(crate) held_len: usize,
@@ -278,10 +189,19 @@ impl Program {
             v[*dst as usize] = x[k];
         }
         for (dst, op) in &self.ops {
-            v[*dst as usize] = op_value(op, tp, pp, v, &modes.switches, held);
+            v[*dst as usize] = op_value(&**op, tp, pp, v, &modes.switches, held);
         }
         for (k, (_, integ)) in self.states.iter().enumerate() {
             dx[k] = if modes.stops[k] != 0 || integ.paused(&modes.switches) { 0.0 } else { integ.raw_rate(v) };
+        }
+    }
+
+    /// The signals of the blocks native code calls the interpreter back for (each kind says
+    /// whether it is computed inline: `Component::inline`); none when nothing is native.
+    pub fn called_back(&self) -> Vec<u32> {
+        match &self.native {
+            Ok(_) => self.ops.iter().filter(|(_, op)| !op.inline()).map(|(s, _)| *s).collect(),
+            Err(_) => Vec::new(),
         }
     }
 

@@ -12,9 +12,8 @@ impl Machine {
         let p = &self.program;
         p.ops
             .iter()
-            .filter_map(|(s, b)| match b {
-                crate::components::Block::Delay(d) => Some((d.delay, self.id(*s))),
-                _ => None,
+            .filter_map(|(s, b)| {
+                b.as_any().downcast_ref::<crate::components::delay::Delay>().map(|d| (d.delay, self.id(*s)))
             })
             .min_by(|a, b| a.0.total_cmp(&b.0))
     }

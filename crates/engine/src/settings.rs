@@ -21,7 +21,7 @@
 //! ```
 
 use crate::build::Ctx;
-use crate::components::{Term, KINDS};
+use crate::components::KINDS;
 use crate::machine::{link_feedback_pots, lower, Machine};
 use patchboard_patch::hint::unknown_name_help;
 use patchboard_patch::{Diagnostic, Diagnostics, InputValue, Location, RunInput, Scope};
@@ -110,7 +110,8 @@ impl Machine {
             let mut ctx = Ctx::new(scope, component, plan.options.pots, &mut diags);
             ctx.dial = dials.get(&(i as u32)).copied();
             if let Some(b) = (kind.build)(&mut ctx) {
-                blocks[i] = b.map(&mut |input| Term { src: plan.index[input.source.as_str()], gain: input.gain });
+                let wires = std::mem::take(&mut ctx.wires);
+                blocks[i] = crate::machine::resolve(b, &wires, &plan.index);
             }
         }
         if !diags.is_empty() {

@@ -331,10 +331,9 @@ impl<'m> Sim<'m> {
             if a != b {
                 let (s, g) = &self.p.guards[k];
                 let id = self.m.id(*s);
-                let component = match g {
-                    crate::program::Guard::Mode { ic: true, .. } => format!("{id}:ic"),
-                    crate::program::Guard::Mode { ic: false, .. } => format!("{id}:hold"),
-                    _ => id.to_string(),
+                let component = match g.mode() {
+                    Some(mode) => format!("{id}:{mode}"),
+                    None => id.to_string(),
                 };
                 self.events.push(Event { t: tp, component, value: *b });
             }

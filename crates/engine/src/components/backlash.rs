@@ -11,27 +11,45 @@
 //! gear: {kind: backlash, input: shaft, width: 0.1}
 //! ```
 
-use super::{Block, Term};
-use crate::build::{Ctx, Input};
+use super::component::{At, Component, Hold, Kind, Look, Lowering, INPUT};
+use crate::build::Ctx;
+use crate::signal::Term;
+
+pub const KIND: Kind = Kind {
+    name: "backlash",
+    summary: "backlash, play b: clamp(y, u − b/2, u + b/2)",
+    build,
+    ports: INPUT,
+    look: Look::block,
+};
 
 #[derive(Debug, Clone, PartialEq)]
-pub struct Backlash<S> {
-    pub input: S,
+pub struct Backlash {
+    pub input: Term,
     /// b/2.
     pub half: f64,
     /// Index among the held values.
     pub slot: u32,
 }
 
-impl Backlash<Term> {
-    #[inline]
-    pub fn eval(&self, v: &[f64], held: &[f64]) -> f64 {
-        let u = self.input.read(v);
-        held[self.slot as usize].clamp(u - self.half, u + self.half)
+impl Component for Backlash {
+    fn inputs(&self) -> Vec<Term> {
+        vec![self.input]
+    }
+    fn inputs_mut(&mut self) -> Vec<&mut Term> {
+        vec![&mut self.input]
+    }
+    fn lower(&mut self, _: u32, l: &mut Lowering) {
+        self.slot = l.next_held();
+        l.hold(Hold::Backlash { input: self.input, half: self.half, slot: self.slot }, 1);
+    }
+    fn value(&self, at: &At) -> f64 {
+        let u = self.input.read(at.v);
+        at.held[self.slot as usize].clamp(u - self.half, u + self.half)
     }
 }
 
-pub fn build(ctx: &mut Ctx) -> Option<Block<Input>> {
+fn build(ctx: &mut Ctx) -> Option<Box<dyn Component>> {
     ctx.keys(&["input", "width", "description"]);
     let inputs = ctx.inputs(1);
     let width = ctx.number("width", None)?;
@@ -41,5 +59,5 @@ pub fn build(ctx: &mut Ctx) -> Option<Block<Input>> {
         return None;
     }
     let input = super::function::single(ctx, inputs)?;
-    Some(Block::Backlash(Backlash { input, half: 0.5 * width, slot: 0 }))
+    Some(Box::new(Backlash { input, half: 0.5 * width, slot: 0 }))
 }

@@ -5,9 +5,25 @@
 //! cmd: {kind: command, input: theta0, full_scale: 35}   # θ0/θmax
 //! ```
 
-use super::Block;
-use crate::build::{Ctx, Input};
+use super::component::{At, Component, Kind, Look, Lowering};
+use crate::build::Ctx;
+use crate::jit::{emitter::Emitter, walk::Walk};
+use crate::signal::Term;
+use cranelift_codegen::ir::condcodes::FloatCC;
+use cranelift_codegen::ir::{InstBuilder, Value};
 use patchboard_patch::{InputValue, TimeFunction};
+
+pub const KIND: Kind = Kind {
+    name: "command",
+    summary: "a run input or inline steps/ramp, divided by its full scale",
+    build,
+    // Its `input` names a run input, not a component: no wire.
+    ports: &[],
+    look: |c| Look::new("command").line(Look::text(c, "input").unwrap_or_else(|| "steps".into())),
+};
+
+/// Commands with at most this many steps are computed inline; others are called back for.
+pub const INLINE_STEPS: usize = 16;
 
 #[derive(Debug, Clone, PartialEq)]
 pub struct Command {
@@ -15,7 +31,64 @@ pub struct Command {
     pub full_scale: f64,
 }
 
+impl Component for Command {
+    fn inputs(&self) -> Vec<Term> {
+        vec![]
+    }
+    fn inputs_mut(&mut self) -> Vec<&mut Term> {
+        vec![]
+    }
+    fn lower(&mut self, _: u32, l: &mut Lowering) {
+        l.breaks(self.function.breaks());
+    }
+    fn value(&self, at: &At) -> f64 {
+        self.eval(at.tp, at.pp)
+    }
+    fn inline(&self) -> bool {
+        self.inline_steps().is_some()
+    }
+    fn layout(&self, w: &mut Walk) {
+        w.shape(self.inline_steps());
+        match &self.function {
+            TimeFunction::Constant(v) => w.push(*v),
+            TimeFunction::Steps(points) => points.iter().for_each(|&(t, v)| {
+                w.push(t);
+                w.push(v);
+            }),
+            TimeFunction::Ramp(_) => unreachable!("called back for"),
+        }
+        w.push(self.full_scale);
+    }
+    /// The value on the piece that holds at the step's start, as [`Command::eval`].
+    fn emit(&self, e: &mut Emitter, _: usize) -> Value {
+        let v = match self.inline_steps() {
+            Some(0) => e.num(),
+            Some(n) => {
+                let mut y = e.f64(0.0);
+                for _ in 0..n {
+                    let (t, v) = (e.num(), e.num());
+                    let on = e.b.ins().fcmp(FloatCC::LessThanOrEqual, t, e.pp);
+                    y = e.select(on, v, y);
+                }
+                y
+            }
+            None => unreachable!("called back for"),
+        };
+        let fs = e.num();
+        e.b.ins().fdiv(v, fs)
+    }
+}
+
 impl Command {
+    /// How many steps an inline command has (0 for a constant); `None`: called back for.
+    fn inline_steps(&self) -> Option<usize> {
+        match &self.function {
+            TimeFunction::Constant(_) => Some(0),
+            TimeFunction::Steps(p) if p.len() <= INLINE_STEPS => Some(p.len()),
+            _ => None,
+        }
+    }
+
     /// The value on the piece of the function that holds at `piece_at`, evaluated at `t`:
     /// steps never straddle a breakpoint, so a whole step sees one piece.
     #[inline]
@@ -37,7 +110,7 @@ impl Command {
     }
 }
 
-pub fn build(ctx: &mut Ctx) -> Option<Block<Input>> {
+fn build(ctx: &mut Ctx) -> Option<Box<dyn Component>> {
     ctx.keys(&["input", "steps", "ramp", "full_scale", "description"]);
     let full_scale = ctx.number("full_scale", Some(1.0))?;
     if full_scale <= 0.0 {
@@ -78,5 +151,5 @@ pub fn build(ctx: &mut Ctx) -> Option<Block<Input>> {
         ctx.error(None, "a `command` needs `input: RUN_INPUT`, `steps:` or `ramp:`", None);
         return None;
     };
-    Some(Block::Command(Command { function, full_scale }))
+    Some(Box::new(Command { function, full_scale }))
 }

@@ -4,20 +4,83 @@
 //! The half-widths are a fixed `width` (d₊ = d₋), or the outputs of two pots on the
 //! reference, `upper: pot6` and `lower: pot7`, as the diode circuit is biased on the machine.
 
-use super::{Block, Term};
-use crate::build::{Ctx, Input};
+use super::component::{At, Component, Kind, Look};
+use crate::build::Ctx;
+use crate::jit::{emitter::Emitter, walk::Walk};
+use crate::signal::Term;
+use cranelift_codegen::ir::condcodes::FloatCC;
+use cranelift_codegen::ir::{InstBuilder, Value};
+
+pub const KIND: Kind = Kind {
+    name: "dead_zone",
+    summary: "dead zone of half-width d: u − d, 0, u + d",
+    build,
+    ports: &[("input", ""), ("upper", "d+"), ("lower", "d−")],
+    look: |_| Look::new("dead_zone"),
+};
 
 #[derive(Debug, Clone, PartialEq)]
-pub struct DeadZone<S> {
-    pub input: S,
+pub struct DeadZone {
+    pub input: Term,
     pub width: f64,
     /// Bias inputs (d₊, d₋), when the dead band is set by pots.
-    pub bias: Option<(S, S)>,
+    pub bias: Option<(Term, Term)>,
 }
 
-impl DeadZone<Term> {
-    #[inline(always)]
-    pub fn eval(&self, v: &[f64]) -> f64 {
+impl Component for DeadZone {
+    fn inputs(&self) -> Vec<Term> {
+        let mut out = vec![self.input];
+        out.extend(self.bias.iter().flat_map(|(a, b)| [*a, *b]));
+        out
+    }
+    fn inputs_mut(&mut self) -> Vec<&mut Term> {
+        let mut out = vec![&mut self.input];
+        if let Some((a, b)) = &mut self.bias {
+            out.push(a);
+            out.push(b);
+        }
+        out
+    }
+    fn inline(&self) -> bool {
+        true
+    }
+    fn layout(&self, w: &mut Walk) {
+        w.term(&self.input);
+        w.shape(self.bias.is_some());
+        match &self.bias {
+            Some((up, lo)) => {
+                w.term(up);
+                w.term(lo);
+            }
+            None => w.push(self.width),
+        }
+    }
+    fn emit(&self, e: &mut Emitter, _: usize) -> Value {
+        let u = e.read(&self.input);
+        let (up, lo) = match &self.bias {
+            Some((a, c)) => {
+                let a = e.read(a);
+                let a = e.b.ins().fabs(a);
+                let c = e.read(c);
+                let c = e.b.ins().fabs(c);
+                (a, c)
+            }
+            None => {
+                let w = e.num();
+                (w, w)
+            }
+        };
+        let above = e.gt(u, up);
+        let neg_lo = e.b.ins().fneg(lo);
+        let below = e.b.ins().fcmp(FloatCC::LessThan, u, neg_lo);
+        let minus = e.b.ins().fsub(u, up);
+        let plus = e.b.ins().fadd(u, lo);
+        let zero = e.f64(0.0);
+        let inner = e.select(below, plus, zero);
+        e.select(above, minus, inner)
+    }
+    fn value(&self, at: &At) -> f64 {
+        let v = at.v;
         let u = self.input.read(v);
         let (up, lo) = match &self.bias {
             Some((a, b)) => (a.read(v).abs(), b.read(v).abs()),
@@ -33,7 +96,7 @@ impl DeadZone<Term> {
     }
 }
 
-pub fn build(ctx: &mut Ctx) -> Option<Block<Input>> {
+fn build(ctx: &mut Ctx) -> Option<Box<dyn Component>> {
     ctx.keys(&["input", "width", "upper", "lower", "description"]);
     let inputs = ctx.inputs(1);
     let (width, bias) = if ctx.field("upper").is_some() || ctx.field("lower").is_some() {
@@ -53,5 +116,5 @@ pub fn build(ctx: &mut Ctx) -> Option<Block<Input>> {
         (width, None)
     };
     let input = super::function::single(ctx, inputs)?;
-    Some(Block::DeadZone(DeadZone { input, width, bias }))
+    Some(Box::new(DeadZone { input, width, bias }))
 }

@@ -12,12 +12,16 @@
 //! lag: {kind: delay, input: x, delay: 0.5}
 //! ```
 
-use super::{Block, Term};
-use crate::build::{Ctx, Input};
+use super::component::{At, Component, Hold, Kind, Look, Lowering, INPUT};
+use crate::build::Ctx;
+use crate::signal::Term;
+
+pub const KIND: Kind =
+    Kind { name: "delay", summary: "time delay (transport lag): u(t − τ)", build, ports: INPUT, look: Look::block };
 
 #[derive(Debug, Clone, PartialEq)]
-pub struct Delay<S> {
-    pub input: S,
+pub struct Delay {
+    pub input: Term,
     /// τ, problem time, s.
     pub delay: f64,
     pub initial: f64,
@@ -31,9 +35,29 @@ pub const POINTS: usize = 6;
 /// Numbers held per delay: (t_c, c₀ … c₅), `y = Σ cₖ·(t − τ − t_c)ᵏ`.
 pub const HELD: usize = POINTS + 1;
 
-impl Delay<Term> {
-    /// The output at problem time `tp` within the step begun at `pp`, from the cubic laid
-    /// out for it (steps land on τ: one that begins before τ is wholly before it).
+impl Component for Delay {
+    fn inputs(&self) -> Vec<Term> {
+        vec![self.input]
+    }
+    fn inputs_mut(&mut self) -> Vec<&mut Term> {
+        vec![&mut self.input]
+    }
+    /// Its output depends only on the past.
+    fn feeds_through(&self) -> bool {
+        false
+    }
+    fn lower(&mut self, _: u32, l: &mut Lowering) {
+        self.slot = l.next_held();
+        l.hold(Hold::Delay { input: self.input, delay: self.delay, slot: self.slot }, HELD);
+    }
+    fn value(&self, at: &At) -> f64 {
+        self.eval(at.tp, at.pp, at.held)
+    }
+}
+
+impl Delay {
+    /// The output at problem time `tp` within the step begun at `pp`, from the polynomial
+    /// laid out for it (steps land on τ: one that begins before τ is wholly before it).
     #[inline]
     pub fn eval(&self, tp: f64, pp: f64, held: &[f64]) -> f64 {
         if before(pp, self.delay) {
@@ -83,7 +107,7 @@ pub fn polynomial(pts: &[(f64, f64)], tc: f64) -> [f64; HELD] {
     out
 }
 
-pub fn build(ctx: &mut Ctx) -> Option<Block<Input>> {
+fn build(ctx: &mut Ctx) -> Option<Box<dyn Component>> {
     ctx.keys(&["input", "delay", "initial", "description"]);
     let inputs = ctx.inputs(1);
     let delay = ctx.number("delay", None)?;
@@ -94,5 +118,5 @@ pub fn build(ctx: &mut Ctx) -> Option<Block<Input>> {
         return None;
     }
     let input = super::function::single(ctx, inputs)?;
-    Some(Block::Delay(Delay { input, delay, initial, slot: 0 }))
+    Some(Box::new(Delay { input, delay, initial, slot: 0 }))
 }

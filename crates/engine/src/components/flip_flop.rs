@@ -8,16 +8,82 @@
 //! latch: {kind: flip_flop, set: hit_floor, reset: button}
 //! ```
 
-use super::Block;
-use crate::build::{Ctx, Input};
+use super::component::{At, Component, Guard, Kind, Look, Lowering};
+use crate::build::Ctx;
+use crate::jit::{emitter::Emitter, walk::Walk};
+use crate::signal::Term;
+use cranelift_codegen::ir::Value;
+
+pub const KIND: Kind = Kind {
+    name: "flip_flop",
+    summary: "set–reset flip-flop: +1 once set > 0, −1 once reset > 0, holds between",
+    build,
+    ports: &[("set", "S"), ("reset", "R")],
+    look: Look::block,
+};
 
 #[derive(Debug, Clone, PartialEq)]
-pub struct FlipFlop<S> {
-    pub set: S,
-    pub reset: S,
+pub struct FlipFlop {
+    pub set: Term,
+    pub reset: Term,
     pub initial: f64,
     /// Index among the program's switches.
     pub slot: u32,
+}
+
+impl Component for FlipFlop {
+    fn inputs(&self) -> Vec<Term> {
+        vec![self.set, self.reset]
+    }
+    fn inputs_mut(&mut self) -> Vec<&mut Term> {
+        vec![&mut self.set, &mut self.reset]
+    }
+    /// It remembers.
+    fn feeds_through(&self) -> bool {
+        false
+    }
+    fn can_overload(&self) -> bool {
+        false
+    }
+    fn lower(&mut self, signal: u32, l: &mut Lowering) {
+        self.slot = l.switch(signal, Box::new(self.clone()));
+    }
+    fn value(&self, at: &At) -> f64 {
+        at.sw[self.slot as usize]
+    }
+    fn inline(&self) -> bool {
+        true
+    }
+    fn layout(&self, w: &mut Walk) {
+        w.shape(self.slot);
+    }
+    fn emit(&self, e: &mut Emitter, _: usize) -> Value {
+        e.switch(self.slot)
+    }
+}
+
+/// The flip-flop decides its own switch.
+impl Guard for FlipFlop {
+    fn decide(&self, v: &[f64], now: f64) -> f64 {
+        decide(self.set.read(v), self.reset.read(v), now)
+    }
+    fn initial(&self) -> f64 {
+        self.initial
+    }
+    fn layout(&self, w: &mut Walk) {
+        w.term(&self.set);
+        w.term(&self.reset);
+    }
+    fn emit(&self, e: &mut Emitter, now: Value) -> Value {
+        let s = e.read(&self.set);
+        let r = e.read(&self.reset);
+        let zero = e.f64(0.0);
+        let set_on = e.gt(s, zero);
+        let reset_on = e.gt(r, zero);
+        let (one, minus) = (e.f64(1.0), e.f64(-1.0));
+        let inner = e.select(set_on, one, now);
+        e.select(reset_on, minus, inner)
+    }
 }
 
 /// The next state for set and reset values `s` and `r`, from the present one `now`.
@@ -32,7 +98,7 @@ pub fn decide(s: f64, r: f64, now: f64) -> f64 {
     }
 }
 
-pub fn build(ctx: &mut Ctx) -> Option<Block<Input>> {
+fn build(ctx: &mut Ctx) -> Option<Box<dyn Component>> {
     ctx.keys(&["set", "reset", "initial", "description"]);
     let set = ctx.port("set");
     let reset = ctx.port("reset");
@@ -42,5 +108,5 @@ pub fn build(ctx: &mut Ctx) -> Option<Block<Input>> {
         ctx.error(at.as_ref(), format!("a flip-flop starts at +1 or −1, not {initial}"), None);
         return None;
     }
-    Some(Block::FlipFlop(FlipFlop { set: set?, reset: reset?, initial, slot: 0 }))
+    Some(Box::new(FlipFlop { set: set?, reset: reset?, initial, slot: 0 }))
 }

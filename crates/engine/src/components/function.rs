@@ -17,8 +17,20 @@
 //! real module, and the overload lamp lights (`range`): a table outside its first and last
 //! points, `log` at or below 10⁻²ᵈ (where its output would pass −1), `exp` beyond ±1.
 
-use super::{Block, Term};
-use crate::build::{Ctx, Input};
+use super::component::{At, Component, Kind, Look, Lowering, INPUT};
+use crate::build::Ctx;
+use crate::jit::{emitter::Emitter, walk::Walk};
+use crate::signal::Term;
+use cranelift_codegen::ir::condcodes::FloatCC;
+use cranelift_codegen::ir::{InstBuilder, Value};
+
+pub const KIND: Kind = Kind {
+    name: "function",
+    summary: "function generator: abs, sign, sqrt_abs, signed_sqrt, x_abs_x, square, table, log, exp, tanh",
+    build,
+    ports: INPUT,
+    look: |c| Look::new("function").line(Look::text(c, "function").unwrap_or_default()),
+};
 
 #[derive(Debug, Clone, PartialEq)]
 pub enum Function {
@@ -77,21 +89,73 @@ impl Function {
 }
 
 #[derive(Debug, Clone, PartialEq)]
-pub struct FunctionGenerator<S> {
-    pub input: S,
+pub struct FunctionGenerator {
+    pub input: Term,
     pub function: Function,
 }
 
-impl FunctionGenerator<Term> {
-    #[inline(always)]
-    pub fn eval(&self, v: &[f64]) -> f64 {
-        self.function.apply(self.input.read(v))
+impl Component for FunctionGenerator {
+    fn inputs(&self) -> Vec<Term> {
+        vec![self.input]
+    }
+    fn inputs_mut(&mut self) -> Vec<&mut Term> {
+        vec![&mut self.input]
+    }
+    fn lower(&mut self, signal: u32, l: &mut Lowering) {
+        if let Some((lo, hi)) = self.function.range() {
+            l.range(signal, self.input, lo, hi);
+        }
+    }
+    fn value(&self, at: &At) -> f64 {
+        self.function.apply(self.input.read(at.v))
+    }
+    /// Native code computes the closed forms; tables, log, exp and tanh are called back for.
+    fn inline(&self) -> bool {
+        !matches!(
+            self.function,
+            Function::Table(_) | Function::Log { .. } | Function::Exp { .. } | Function::Tanh { .. }
+        )
+    }
+    fn layout(&self, w: &mut Walk) {
+        w.shape(std::mem::discriminant(&self.function));
+        w.term(&self.input);
+    }
+    /// As [`Function::apply`] computes them.
+    fn emit(&self, e: &mut Emitter, _: usize) -> Value {
+        let u = e.read(&self.input);
+        match self.function {
+            Function::Abs => e.b.ins().fabs(u),
+            Function::Sign => {
+                let (one, minus, zero) = (e.f64(1.0), e.f64(-1.0), e.f64(0.0));
+                let pos = e.gt(u, zero);
+                let neg = e.b.ins().fcmp(FloatCC::LessThan, u, zero);
+                let inner = e.select(neg, minus, zero);
+                e.select(pos, one, inner)
+            }
+            Function::SqrtAbs => {
+                let a = e.b.ins().fabs(u);
+                e.b.ins().sqrt(a)
+            }
+            Function::SignedSqrt => {
+                let a = e.b.ins().fabs(u);
+                let r = e.b.ins().sqrt(a);
+                e.b.ins().fcopysign(r, u)
+            }
+            Function::XAbsX => {
+                let a = e.b.ins().fabs(u);
+                e.b.ins().fmul(u, a)
+            }
+            Function::Square => e.b.ins().fmul(u, u),
+            Function::Table(_) | Function::Log { .. } | Function::Exp { .. } | Function::Tanh { .. } => {
+                unreachable!("called back for")
+            }
+        }
     }
 }
 
 const NAMES: &[&str] = &["abs", "sign", "sqrt_abs", "signed_sqrt", "x_abs_x", "square", "table", "log", "exp", "tanh"];
 
-pub fn build(ctx: &mut Ctx) -> Option<Block<Input>> {
+fn build(ctx: &mut Ctx) -> Option<Box<dyn Component>> {
     ctx.keys(&["input", "function", "points", "decades", "gain", "description"]);
     let inputs = ctx.inputs(1);
     let at = ctx.field("function").cloned();
@@ -120,7 +184,7 @@ pub fn build(ctx: &mut Ctx) -> Option<Block<Input>> {
         }
     };
     let input = single(ctx, inputs)?;
-    Some(Block::Function(FunctionGenerator { input, function }))
+    Some(Box::new(FunctionGenerator { input, function }))
 }
 
 /// A positive number under `key` (`default` when absent).
@@ -154,7 +218,7 @@ fn table(ctx: &mut Ctx) -> Option<Vec<(f64, f64)>> {
 }
 
 /// Exactly one input.
-pub(crate) fn single(ctx: &mut Ctx, inputs: Vec<Input>) -> Option<Input> {
+pub(crate) fn single(ctx: &mut Ctx, inputs: Vec<Term>) -> Option<Term> {
     if inputs.len() > 1 {
         let kind = ctx.component.kind.clone();
         ctx.error(

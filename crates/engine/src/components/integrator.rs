@@ -15,23 +15,61 @@
 //! x: {kind: integrator, inputs: [u], ic_input: x0, ic_control: reset, hold: freeze}
 //! ```
 
-use super::{sum, Block, Term};
-use crate::build::{Ctx, Input};
+use super::component::{At, Component, Kind, Look, Lowering, Positive};
+use crate::build::Ctx;
+use crate::signal::{sum, Term};
 
+pub const KIND: Kind = Kind {
+    name: "integrator",
+    summary: "inverting integrator, optionally limited, with IC/HOLD mode control: −(IC + ∫Σ gᵢ·uᵢ dt)",
+    build,
+    ports: &[("input", ""), ("inputs", ""), ("ic_input", "IC"), ("ic_control", "ic"), ("hold", "hold")],
+    look: |c| Look::new("integrator").line(format!("IC {}", Look::text(c, "ic").unwrap_or("0".into()))),
+};
+
+/// The machine's state: the program integrates it (its rate and stops are the program's own
+/// evaluation, in the interpreter and in native code alike), so it is no op.
 #[derive(Debug, Clone, PartialEq)]
-pub struct Integrator<S> {
-    pub inputs: Vec<S>,
+pub struct Integrator {
+    pub inputs: Vec<Term>,
     pub ic: f64,
     pub limits: Option<(f64, f64)>,
     /// The signal whose value is the IC, instead of `ic`.
-    pub ic_input: Option<S>,
+    pub ic_input: Option<Term>,
     /// IC while this is positive, and its switch slot once compiled.
-    pub ic_control: Option<(S, u32)>,
+    pub ic_control: Option<(Term, u32)>,
     /// HOLD while this is positive, and its switch slot once compiled.
-    pub hold: Option<(S, u32)>,
+    pub hold: Option<(Term, u32)>,
 }
 
-impl Integrator<Term> {
+impl Component for Integrator {
+    fn inputs(&self) -> Vec<Term> {
+        let modes = self.ic_control.iter().chain(&self.hold).map(|m| m.0);
+        self.inputs.iter().copied().chain(self.ic_input).chain(modes).collect()
+    }
+    fn inputs_mut(&mut self) -> Vec<&mut Term> {
+        let modes = self.ic_control.iter_mut().chain(&mut self.hold).map(|m| &mut m.0);
+        self.inputs.iter_mut().chain(&mut self.ic_input).chain(modes).collect()
+    }
+    /// Its output is its state: it breaks every loop.
+    fn feeds_through(&self) -> bool {
+        false
+    }
+    fn value(&self, _: &At) -> f64 {
+        unreachable!("integrators are states, not ops")
+    }
+}
+
+impl Integrator {
+    /// Its mode controls' switches (IC, then HOLD), after every block's.
+    pub(crate) fn lower_modes(&mut self, signal: u32, l: &mut Lowering) {
+        for (mode, name) in [(&mut self.ic_control, "ic"), (&mut self.hold, "hold")] {
+            if let Some((control, slot)) = mode {
+                *slot = l.switch(signal, Box::new(Positive(*control, Some(name))));
+            }
+        }
+    }
+
     /// dy/dt before the stops: −Σ gᵢ·uᵢ.
     #[inline(always)]
     pub fn raw_rate(&self, v: &[f64]) -> f64 {
@@ -71,7 +109,7 @@ impl Integrator<Term> {
     }
 }
 
-pub fn build(ctx: &mut Ctx) -> Option<Block<Input>> {
+fn build(ctx: &mut Ctx) -> Option<Box<dyn Component>> {
     ctx.keys(&["input", "inputs", "ic", "limits", "ic_input", "ic_control", "hold", "description"]);
     let inputs = ctx.inputs(1);
     let ic = ctx.number("ic", Some(0.0))?;
@@ -93,7 +131,7 @@ pub fn build(ctx: &mut Ctx) -> Option<Block<Input>> {
     if inputs.is_empty() {
         return None;
     }
-    Some(Block::Integrator(Integrator {
+    Some(Box::new(Integrator {
         inputs,
         ic,
         limits,

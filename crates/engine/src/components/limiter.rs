@@ -1,23 +1,52 @@
 //! Limiter (saturation): `y = clamp(u, lo, hi)`; `limit: L` is shorthand for `[−L, L]`.
 
-use super::{Block, Term};
-use crate::build::{Ctx, Input};
+use super::component::{At, Component, Kind, Look, INPUT};
+use crate::build::Ctx;
+use crate::jit::{emitter::Emitter, walk::Walk};
+use crate::signal::Term;
+use cranelift_codegen::ir::Value;
+
+pub const KIND: Kind = Kind {
+    name: "limiter",
+    summary: "saturation between lo and hi",
+    build,
+    ports: INPUT,
+    look: |_| Look::new("limiter"),
+};
 
 #[derive(Debug, Clone, PartialEq)]
-pub struct Limiter<S> {
-    pub input: S,
+pub struct Limiter {
+    pub input: Term,
     pub lo: f64,
     pub hi: f64,
 }
 
-impl Limiter<Term> {
-    #[inline(always)]
-    pub fn eval(&self, v: &[f64]) -> f64 {
-        self.input.read(v).clamp(self.lo, self.hi)
+impl Component for Limiter {
+    fn inputs(&self) -> Vec<Term> {
+        vec![self.input]
+    }
+    fn inputs_mut(&mut self) -> Vec<&mut Term> {
+        vec![&mut self.input]
+    }
+    fn value(&self, at: &At) -> f64 {
+        self.input.read(at.v).clamp(self.lo, self.hi)
+    }
+    fn inline(&self) -> bool {
+        true
+    }
+    fn layout(&self, w: &mut Walk) {
+        w.term(&self.input);
+        w.push(self.lo);
+        w.push(self.hi);
+    }
+    fn emit(&self, e: &mut Emitter, _: usize) -> Value {
+        let u = e.read(&self.input);
+        let (lo, hi) = (e.num(), e.num());
+        e.clamp(u, lo, hi)
     }
 }
 
-pub fn build(ctx: &mut Ctx) -> Option<Block<Input>> {
+fn build(ctx: &mut Ctx) -> Option<Box<dyn Component>> {
     ctx.keys(&["input", "limit", "lo", "hi", "description"]);
     let inputs = ctx.inputs(1);
     let (lo, hi) = if ctx.field("limit").is_some() {
@@ -31,5 +60,5 @@ pub fn build(ctx: &mut Ctx) -> Option<Block<Input>> {
         return None;
     }
     let input = super::function::single(ctx, inputs)?;
-    Some(Block::Limiter(Limiter { input, lo, hi }))
+    Some(Box::new(Limiter { input, lo, hi }))
 }

@@ -11,8 +11,35 @@
 //! both: {kind: and, inputs: [above, rising]}
 //! ```
 
-use super::{Block, Term};
-use crate::build::{Ctx, Input};
+use super::component::{At, Component, Guard, Kind, Look, Lowering, INPUT};
+use crate::build::Ctx;
+use crate::jit::{emitter::Emitter, walk::Walk};
+use crate::signal::Term;
+use cranelift_codegen::ir::{InstBuilder, Value};
+
+pub const AND: Kind = Kind {
+    name: "and",
+    summary: "logic AND: +1 when every input > 0, else −1",
+    build: |ctx| build(ctx, Gate::And),
+    ports: INPUT,
+    look: Look::block,
+};
+
+pub const OR: Kind = Kind {
+    name: "or",
+    summary: "logic OR: +1 when any input > 0, else −1",
+    build: |ctx| build(ctx, Gate::Or),
+    ports: INPUT,
+    look: Look::block,
+};
+
+pub const NOT: Kind = Kind {
+    name: "not",
+    summary: "logic NOT: +1 when the input ≤ 0, else −1",
+    build: |ctx| build(ctx, Gate::Not),
+    ports: INPUT,
+    look: Look::block,
+};
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Gate {
@@ -22,11 +49,68 @@ pub enum Gate {
 }
 
 #[derive(Debug, Clone, PartialEq)]
-pub struct Logic<S> {
+pub struct Logic {
     pub gate: Gate,
-    pub inputs: Vec<S>,
+    pub inputs: Vec<Term>,
     /// Index among the program's switches.
     pub slot: u32,
+}
+
+impl Component for Logic {
+    fn inputs(&self) -> Vec<Term> {
+        self.inputs.clone()
+    }
+    fn inputs_mut(&mut self) -> Vec<&mut Term> {
+        self.inputs.iter_mut().collect()
+    }
+    /// Its output is a logic level.
+    fn can_overload(&self) -> bool {
+        false
+    }
+    fn lower(&mut self, signal: u32, l: &mut Lowering) {
+        self.slot = l.switch(signal, Box::new(self.clone()));
+    }
+    fn value(&self, at: &At) -> f64 {
+        at.sw[self.slot as usize]
+    }
+    fn inline(&self) -> bool {
+        true
+    }
+    fn layout(&self, w: &mut Walk) {
+        w.shape(self.slot);
+    }
+    fn emit(&self, e: &mut Emitter, _: usize) -> Value {
+        e.switch(self.slot)
+    }
+}
+
+/// The gate decides its own switch.
+impl Guard for Logic {
+    fn decide(&self, v: &[f64], _: f64) -> f64 {
+        decide(self.gate, &self.inputs, v)
+    }
+    fn layout(&self, w: &mut Walk) {
+        w.shape(self.gate);
+        w.terms(&self.inputs);
+    }
+    /// As [`decide`]: every (and), any (or), none (not) of the inputs > 0.
+    fn emit(&self, e: &mut Emitter, _: Value) -> Value {
+        let zero = e.f64(0.0);
+        let mut truth: Option<Value> = None;
+        for t in &self.inputs {
+            let u = e.read(t);
+            let pos = e.gt(u, zero);
+            truth = Some(match (truth, self.gate) {
+                (None, _) => pos,
+                (Some(a), Gate::And) => e.b.ins().band(a, pos),
+                (Some(a), _) => e.b.ins().bor(a, pos),
+            });
+        }
+        let truth = truth.expect("a gate has an input");
+        let (one, minus) = (e.f64(1.0), e.f64(-1.0));
+        let (yes, no) = if self.gate == Gate::Not { (minus, one) } else { (one, minus) };
+        e.select(truth, yes, no)
+    }
 }
 
 /// The gate's output for its inputs.
@@ -44,24 +128,12 @@ pub fn decide(gate: Gate, inputs: &[Term], v: &[f64]) -> f64 {
     }
 }
 
-fn build(ctx: &mut Ctx, gate: Gate) -> Option<Block<Input>> {
+fn build(ctx: &mut Ctx, gate: Gate) -> Option<Box<dyn Component>> {
     ctx.keys(&["input", "inputs", "description"]);
     let inputs = ctx.inputs(1);
     if gate == Gate::Not && inputs.len() > 1 {
         ctx.error(None, format!("a `not` has one input, not {}", inputs.len()), None);
         return None;
     }
-    (!inputs.is_empty()).then_some(Block::Logic(Logic { gate, inputs, slot: 0 }))
-}
-
-pub fn build_and(ctx: &mut Ctx) -> Option<Block<Input>> {
-    build(ctx, Gate::And)
-}
-
-pub fn build_or(ctx: &mut Ctx) -> Option<Block<Input>> {
-    build(ctx, Gate::Or)
-}
-
-pub fn build_not(ctx: &mut Ctx) -> Option<Block<Input>> {
-    build(ctx, Gate::Not)
+    (!inputs.is_empty()).then(|| Box::new(Logic { gate, inputs, slot: 0 }) as Box<dyn Component>)
 }

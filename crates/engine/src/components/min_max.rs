@@ -5,19 +5,42 @@
 //! higher: {kind: max, inputs: [a, b]}
 //! ```
 
-use super::{Block, Term};
-use crate::build::{Ctx, Input};
+use super::component::{At, Component, Kind, Look, INPUT};
+use crate::build::Ctx;
+use crate::signal::Term;
+
+pub const MAX: Kind = Kind {
+    name: "max",
+    summary: "greatest of: max gᵢ·uᵢ",
+    build: |ctx| build(ctx, true),
+    ports: INPUT,
+    look: Look::block,
+};
+
+pub const MIN: Kind = Kind {
+    name: "min",
+    summary: "least of: min gᵢ·uᵢ",
+    build: |ctx| build(ctx, false),
+    ports: INPUT,
+    look: Look::block,
+};
 
 #[derive(Debug, Clone, PartialEq)]
-pub struct Select<S> {
-    pub inputs: Vec<S>,
+pub struct Select {
+    pub inputs: Vec<Term>,
     /// `max` when true, else `min`.
     pub max: bool,
 }
 
-impl Select<Term> {
-    #[inline]
-    pub fn eval(&self, v: &[f64]) -> f64 {
+impl Component for Select {
+    fn inputs(&self) -> Vec<Term> {
+        self.inputs.clone()
+    }
+    fn inputs_mut(&mut self) -> Vec<&mut Term> {
+        self.inputs.iter_mut().collect()
+    }
+    fn value(&self, at: &At) -> f64 {
+        let v = at.v;
         let (first, rest) = self.inputs.split_first().expect("built with an input");
         let mut y = first.read(v);
         for t in rest {
@@ -28,16 +51,8 @@ impl Select<Term> {
     }
 }
 
-fn build(ctx: &mut Ctx, max: bool) -> Option<Block<Input>> {
+fn build(ctx: &mut Ctx, max: bool) -> Option<Box<dyn Component>> {
     ctx.keys(&["input", "inputs", "description"]);
     let inputs = ctx.inputs(2);
-    (inputs.len() >= 2).then_some(Block::Select(Select { inputs, max }))
-}
-
-pub fn build_max(ctx: &mut Ctx) -> Option<Block<Input>> {
-    build(ctx, true)
-}
-
-pub fn build_min(ctx: &mut Ctx) -> Option<Block<Input>> {
-    build(ctx, false)
+    (inputs.len() >= 2).then(|| Box::new(Select { inputs, max }) as Box<dyn Component>)
 }

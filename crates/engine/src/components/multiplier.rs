@@ -1,28 +1,51 @@
 //! Multiplier: `y = x·y` (quarter-square multiplier with its sign restored).
 
-use super::{Block, Term};
-use crate::build::{Ctx, Input};
+use super::component::{At, Component, Kind, Look, INPUT};
+use crate::build::Ctx;
+use crate::jit::{emitter::Emitter, walk::Walk};
+use crate::signal::Term;
+use cranelift_codegen::ir::{InstBuilder, Value};
+
+pub const KIND: Kind =
+    Kind { name: "multiplier", summary: "x·y", build, ports: INPUT, look: |_| Look::new("multiplier") };
 
 #[derive(Debug, Clone, PartialEq)]
-pub struct Multiplier<S> {
-    pub a: S,
-    pub b: S,
+pub struct Multiplier {
+    pub a: Term,
+    pub b: Term,
 }
 
-impl Multiplier<Term> {
-    #[inline(always)]
-    pub fn eval(&self, v: &[f64]) -> f64 {
-        self.a.read(v) * self.b.read(v)
+impl Component for Multiplier {
+    fn inputs(&self) -> Vec<Term> {
+        vec![self.a, self.b]
+    }
+    fn inputs_mut(&mut self) -> Vec<&mut Term> {
+        vec![&mut self.a, &mut self.b]
+    }
+    fn value(&self, at: &At) -> f64 {
+        self.a.read(at.v) * self.b.read(at.v)
+    }
+    fn inline(&self) -> bool {
+        true
+    }
+    fn layout(&self, w: &mut Walk) {
+        w.term(&self.a);
+        w.term(&self.b);
+    }
+    fn emit(&self, e: &mut Emitter, _: usize) -> Value {
+        let a = e.read(&self.a);
+        let b = e.read(&self.b);
+        e.b.ins().fmul(a, b)
     }
 }
 
-pub fn build(ctx: &mut Ctx) -> Option<Block<Input>> {
+fn build(ctx: &mut Ctx) -> Option<Box<dyn Component>> {
     ctx.keys(&["inputs", "description"]);
-    two(ctx).map(|(a, b)| Block::Multiplier(Multiplier { a, b }))
+    two(ctx).map(|(a, b)| Box::new(Multiplier { a, b }) as Box<dyn Component>)
 }
 
 /// Exactly two inputs.
-pub(crate) fn two(ctx: &mut Ctx) -> Option<(Input, Input)> {
+pub(crate) fn two(ctx: &mut Ctx) -> Option<(Term, Term)> {
     let inputs = ctx.inputs(2);
     if inputs.len() > 2 {
         let kind = ctx.component.kind.clone();

@@ -11,8 +11,17 @@
 //! gust: {kind: noise, rms: 0.2, bandwidth: 5, seed: 7}
 //! ```
 
-use super::Block;
-use crate::build::{Ctx, Input};
+use super::component::{At, Component, Kind, Look};
+use crate::build::Ctx;
+use crate::signal::Term;
+
+pub const KIND: Kind = Kind {
+    name: "noise",
+    summary: "band-limited seeded noise of rms σ and bandwidth f_c",
+    build,
+    ports: &[],
+    look: Look::block,
+};
 
 #[derive(Debug, Clone, PartialEq)]
 pub struct Noise {
@@ -32,6 +41,18 @@ fn mix(mut x: u64) -> u64 {
     x = (x ^ (x >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
     x = (x ^ (x >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
     x ^ (x >> 31)
+}
+
+impl Component for Noise {
+    fn inputs(&self) -> Vec<Term> {
+        vec![]
+    }
+    fn inputs_mut(&mut self) -> Vec<&mut Term> {
+        vec![]
+    }
+    fn value(&self, at: &At) -> f64 {
+        self.eval(at.tp)
+    }
 }
 
 impl Noise {
@@ -65,7 +86,7 @@ impl Noise {
     }
 }
 
-pub fn build(ctx: &mut Ctx) -> Option<Block<Input>> {
+fn build(ctx: &mut Ctx) -> Option<Box<dyn Component>> {
     ctx.keys(&["rms", "bandwidth", "seed", "description"]);
     let rms = ctx.number("rms", None)?;
     let bandwidth = ctx.number("bandwidth", None)?;
@@ -85,5 +106,5 @@ pub fn build(ctx: &mut Ctx) -> Option<Block<Input>> {
         ctx.error(at.as_ref(), format!("`seed` must be a whole number ≥ 0, not {seed}"), None);
         return None;
     }
-    Some(Block::Noise(Noise { scale: rms / Q.sqrt(), rate: 2.0 * bandwidth, seed: seed as u64 }))
+    Some(Box::new(Noise { scale: rms / Q.sqrt(), rate: 2.0 * bandwidth, seed: seed as u64 }))
 }

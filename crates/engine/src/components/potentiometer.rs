@@ -15,16 +15,71 @@
 //! pot10: {scale: (K6 + A^2/K12)/(K6*hc_scale + A^2/K12)}   # in a mod: the oil softer by hc_scale
 //! ```
 
-use super::Block;
-use crate::build::{Ctx, Input, PotMode};
+use super::component::{shorten, At, Component, Kind, Look, INPUT};
+use crate::build::{Ctx, PotMode};
+use crate::jit::walk::Unit;
+use crate::jit::{emitter::Emitter, walk::Walk};
+use crate::signal::Term;
+use cranelift_codegen::ir::{InstBuilder, Value};
+
+pub const KIND: Kind =
+    Kind { name: "pot", summary: "coefficient potentiometer: a·u, a ∈ [0, 1]", build, ports: INPUT, look };
 
 #[derive(Debug, Clone, PartialEq)]
-pub struct Potentiometer<S> {
-    pub input: S,
+pub struct Potentiometer {
+    pub input: Term,
     pub setting: f64,
 }
 
-pub fn build(ctx: &mut Ctx) -> Option<Block<Input>> {
+impl Component for Potentiometer {
+    fn inputs(&self) -> Vec<Term> {
+        vec![self.input]
+    }
+    fn inputs_mut(&mut self) -> Vec<&mut Term> {
+        vec![&mut self.input]
+    }
+    /// A pot only attenuates.
+    fn can_overload(&self) -> bool {
+        false
+    }
+    fn alias(&self) -> Option<Term> {
+        Some(Term { src: self.input.src, gain: self.input.gain * self.setting })
+    }
+    fn value(&self, at: &At) -> f64 {
+        self.setting * self.input.read(at.v)
+    }
+    fn inline(&self) -> bool {
+        true
+    }
+    fn layout(&self, w: &mut Walk) {
+        w.push(self.setting);
+        w.term(&self.input);
+    }
+    fn emit(&self, e: &mut Emitter, _: usize) -> Value {
+        let a = e.factor();
+        let u = e.read(&self.input);
+        match a {
+            (_, Some(a)) => e.b.ins().fmul(a, u),
+            (Unit::One, None) => u,
+            (_, None) => e.b.ins().fneg(u),
+        }
+    }
+}
+
+/// The pot's number inside (`pot12` → 12) and its dial as `patchboard pots` prints it (four
+/// decimals), or the expression it is computed from.
+fn look(c: &patchboard_patch::Component) -> Look {
+    let number = c.id.strip_prefix("pot").filter(|d| !d.is_empty() && d.chars().all(|c| c.is_ascii_digit()));
+    let n = Look::new("pot").inside(number.unwrap_or(""));
+    let setting = c.field("setting").and_then(|n| n.as_f64()).map(|v| format!("{v:.4}"));
+    match (setting.or_else(|| Look::text(c, "setting")), Look::text(c, "expression")) {
+        (Some(s), _) => n.line(s),
+        (None, Some(e)) => n.line(shorten(&format!("= {e}"), 18)),
+        (None, None) => n,
+    }
+}
+
+fn build(ctx: &mut Ctx) -> Option<Box<dyn Component>> {
     ctx.keys(&["input", "setting", "expression", "scale", "published", "note", "description"]);
     let inputs = ctx.inputs(1);
     let setting_node = ctx.field("setting").cloned();
@@ -103,7 +158,7 @@ pub fn build(ctx: &mut Ctx) -> Option<Block<Input>> {
         return None;
     }
     let input = inputs.into_iter().next()?;
-    Some(Block::Potentiometer(Potentiometer { input, setting }))
+    Some(Box::new(Potentiometer { input, setting }))
 }
 
 #[cfg(test)]

@@ -7,16 +7,80 @@
 //! The conditional decision mechanism of the course-keeping autopilot is one: start the gear
 //! when |δ_order − δ| exceeds 1°, stop it when within 0.05°.
 
-use super::Block;
-use crate::build::{Ctx, Input};
+use super::component::{At, Component, Guard, Kind, Look, Lowering, INPUT};
+use crate::build::Ctx;
+use crate::jit::{emitter::Emitter, walk::Walk};
+use crate::signal::{sum, Term};
+use cranelift_codegen::ir::condcodes::FloatCC;
+use cranelift_codegen::ir::{InstBuilder, Value};
+
+pub const KIND: Kind = Kind {
+    name: "relay",
+    summary: "relay with hysteresis: +1 above `on`, −1 below `off`, holds between",
+    build,
+    ports: INPUT,
+    look: |_| Look::new("relay"),
+};
 
 #[derive(Debug, Clone, PartialEq)]
-pub struct Relay<S> {
-    pub inputs: Vec<S>,
+pub struct Relay {
+    pub inputs: Vec<Term>,
     pub on: f64,
     pub off: f64,
     /// Index among the program's switches.
     pub slot: u32,
+}
+
+impl Component for Relay {
+    fn inputs(&self) -> Vec<Term> {
+        self.inputs.clone()
+    }
+    fn inputs_mut(&mut self) -> Vec<&mut Term> {
+        self.inputs.iter_mut().collect()
+    }
+    /// It remembers: its output follows the input only through its mode.
+    fn feeds_through(&self) -> bool {
+        false
+    }
+    fn can_overload(&self) -> bool {
+        false
+    }
+    fn lower(&mut self, signal: u32, l: &mut Lowering) {
+        self.slot = l.switch(signal, Box::new(self.clone()));
+    }
+    fn value(&self, at: &At) -> f64 {
+        at.sw[self.slot as usize]
+    }
+    fn inline(&self) -> bool {
+        true
+    }
+    fn layout(&self, w: &mut Walk) {
+        w.shape(self.slot);
+    }
+    fn emit(&self, e: &mut Emitter, _: usize) -> Value {
+        e.switch(self.slot)
+    }
+}
+
+/// The relay decides its own switch.
+impl Guard for Relay {
+    fn decide(&self, v: &[f64], now: f64) -> f64 {
+        decide(sum(&self.inputs, v), self.on, self.off, now)
+    }
+    fn layout(&self, w: &mut Walk) {
+        w.terms(&self.inputs);
+        w.push(self.on);
+        w.push(self.off);
+    }
+    fn emit(&self, e: &mut Emitter, now: Value) -> Value {
+        let s = e.sum(&self.inputs);
+        let (on, off) = (e.num(), e.num());
+        let (one, minus) = (e.f64(1.0), e.f64(-1.0));
+        let above = e.gt(s, on);
+        let below = e.b.ins().fcmp(FloatCC::LessThan, s, off);
+        let inner = e.select(below, minus, now);
+        e.select(above, one, inner)
+    }
 }
 
 /// The next output for input sum `s`, from the present output `now`.
@@ -31,7 +95,7 @@ pub fn decide(s: f64, on: f64, off: f64, now: f64) -> f64 {
     }
 }
 
-pub fn build(ctx: &mut Ctx) -> Option<Block<Input>> {
+fn build(ctx: &mut Ctx) -> Option<Box<dyn Component>> {
     ctx.keys(&["input", "inputs", "on", "off", "description"]);
     let inputs = ctx.inputs(1);
     let on = ctx.number("on", None)?;
@@ -44,5 +108,5 @@ pub fn build(ctx: &mut Ctx) -> Option<Block<Input>> {
         );
         return None;
     }
-    (!inputs.is_empty()).then_some(Block::Relay(Relay { inputs, on, off, slot: 0 }))
+    (!inputs.is_empty()).then(|| Box::new(Relay { inputs, on, off, slot: 0 }) as Box<dyn Component>)
 }

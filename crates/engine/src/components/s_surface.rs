@@ -10,13 +10,22 @@
 //! ctl: {kind: s_surface, error: e, rate: r, k_e: 1, k_v: 0.5, error_scale: 10, rate_scale: 3}
 //! ```
 
-use super::{Block, Term};
-use crate::build::{Ctx, Input};
+use super::component::{At, Component, Kind, Look};
+use crate::build::Ctx;
+use crate::signal::Term;
+
+pub const KIND: Kind = Kind {
+    name: "s_surface",
+    summary: "S-surface controller: 2/(1 + exp(−k_e·e − k_v·ė)) − 1",
+    build,
+    ports: &[("error", "e"), ("rate", "ė")],
+    look: |_| Look::new("block").inside("S"),
+};
 
 #[derive(Debug, Clone, PartialEq)]
-pub struct SSurface<S> {
-    pub error: S,
-    pub rate: S,
+pub struct SSurface {
+    pub error: Term,
+    pub rate: Term,
     /// k_e·error_scale and k_v·rate_scale: gains per machine unit.
     pub ke: f64,
     pub kv: f64,
@@ -27,14 +36,23 @@ pub fn surface(k_e: f64, k_v: f64, e: f64, e_dot: f64) -> f64 {
     2.0 / (1.0 + (-k_e * e - k_v * e_dot).exp()) - 1.0
 }
 
-impl SSurface<Term> {
-    #[inline(always)]
-    pub fn eval(&self, v: &[f64]) -> f64 {
-        surface(self.ke, self.kv, self.error.read(v), self.rate.read(v))
+impl Component for SSurface {
+    fn inputs(&self) -> Vec<Term> {
+        vec![self.error, self.rate]
+    }
+    fn inputs_mut(&mut self) -> Vec<&mut Term> {
+        vec![&mut self.error, &mut self.rate]
+    }
+    /// Its output lies within (−1, 1).
+    fn can_overload(&self) -> bool {
+        false
+    }
+    fn value(&self, at: &At) -> f64 {
+        surface(self.ke, self.kv, self.error.read(at.v), self.rate.read(at.v))
     }
 }
 
-pub fn build(ctx: &mut Ctx) -> Option<Block<Input>> {
+fn build(ctx: &mut Ctx) -> Option<Box<dyn Component>> {
     ctx.keys(&["error", "rate", "k_e", "k_v", "error_scale", "rate_scale", "description"]);
     let error = ctx.port("error");
     let rate = ctx.port("rate");
@@ -42,5 +60,5 @@ pub fn build(ctx: &mut Ctx) -> Option<Block<Input>> {
     let k_v = ctx.number("k_v", None)?;
     let es = ctx.number("error_scale", Some(1.0))?;
     let rs = ctx.number("rate_scale", Some(1.0))?;
-    Some(Block::SSurface(SSurface { error: error?, rate: rate?, ke: k_e * es, kv: k_v * rs }))
+    Some(Box::new(SSurface { error: error?, rate: rate?, ke: k_e * es, kv: k_v * rs }))
 }

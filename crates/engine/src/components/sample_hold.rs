@@ -2,21 +2,54 @@
 //! output does not follow the input within a period, so it breaks algebraic loops: the
 //! sampled form of a digital controller.
 
-use super::{Block, Term};
-use crate::build::{Ctx, Input};
+use super::component::{At, Component, Hold, Kind, Look, Lowering, INPUT};
+use crate::build::Ctx;
+use crate::jit::{emitter::Emitter, walk::Walk};
+use crate::signal::Term;
+use cranelift_codegen::ir::Value;
+
+pub const KIND: Kind = Kind {
+    name: "sample_hold",
+    summary: "samples its input every `period` seconds and holds it",
+    build,
+    ports: INPUT,
+    look: |c| Look::new("hold").inside("S/H").line(format!("every {} s", Look::text(c, "period").unwrap_or_default())),
+};
 
 #[derive(Debug, Clone, PartialEq)]
-pub struct SampleHold<S> {
-    pub input: S,
+pub struct SampleHold {
+    pub input: Term,
     pub period: f64,
     /// Index among the program's held values.
     pub slot: u32,
 }
 
-impl SampleHold<Term> {
-    #[inline(always)]
-    pub fn eval(&self, held: &[f64]) -> f64 {
-        held[self.slot as usize]
+impl Component for SampleHold {
+    fn inputs(&self) -> Vec<Term> {
+        vec![self.input]
+    }
+    fn inputs_mut(&mut self) -> Vec<&mut Term> {
+        vec![&mut self.input]
+    }
+    /// Its output is the sample taken at the last instant.
+    fn feeds_through(&self) -> bool {
+        false
+    }
+    fn lower(&mut self, _: u32, l: &mut Lowering) {
+        self.slot = l.next_held();
+        l.hold(Hold::Sample { input: self.input, period: self.period, slot: self.slot }, 1);
+    }
+    fn value(&self, at: &At) -> f64 {
+        at.held[self.slot as usize]
+    }
+    fn inline(&self) -> bool {
+        true
+    }
+    fn layout(&self, w: &mut Walk) {
+        w.shape(self.slot);
+    }
+    fn emit(&self, e: &mut Emitter, _: usize) -> Value {
+        e.held(self.slot)
     }
 }
 
@@ -25,7 +58,7 @@ impl SampleHold<Term> {
 /// below, closer than the floating-point times can tell apart.
 pub const MIN_PERIOD: f64 = 1e-9;
 
-pub fn build(ctx: &mut Ctx) -> Option<Block<Input>> {
+fn build(ctx: &mut Ctx) -> Option<Box<dyn Component>> {
     ctx.keys(&["input", "period", "description"]);
     let inputs = ctx.inputs(1);
     let period = ctx.number("period", None)?;
@@ -37,5 +70,5 @@ pub fn build(ctx: &mut Ctx) -> Option<Block<Input>> {
         return None;
     }
     let input = super::function::single(ctx, inputs)?;
-    Some(Block::SampleHold(SampleHold { input, period, slot: 0 }))
+    Some(Box::new(SampleHold { input, period, slot: 0 }))
 }

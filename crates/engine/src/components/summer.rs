@@ -8,13 +8,32 @@
 //! - `limits: [lo, hi]` — a feedback limiter: the output is held within [lo, hi] and never
 //!   overloads (the flapper's ±x_max).
 
-use super::{sum, Block, Term};
-use crate::build::{Ctx, Input};
+use super::component::{At, Component, Kind, Look, INPUT};
+use crate::build::Ctx;
+use crate::jit::{emitter::Emitter, walk::Walk};
+use crate::signal::{sum, Term};
+use cranelift_codegen::ir::Value;
 use patchboard_patch::Location;
 
+pub const SUMMER: Kind = Kind {
+    name: "summer",
+    summary: "inverting summer: −Σ gᵢ·uᵢ (optionally a feedback pot and a feedback limiter)",
+    build,
+    ports: &[("input", ""), ("inputs", ""), ("feedback", "fb")],
+    look: |_| Look::new("summer"),
+};
+
+pub const INVERTER: Kind = Kind {
+    name: "inverter",
+    summary: "inverter: −u",
+    build: build_inverter,
+    ports: INPUT,
+    look: |_| Look::new("inverter"),
+};
+
 #[derive(Debug, Clone, PartialEq)]
-pub struct Summer<S> {
-    pub inputs: Vec<S>,
+pub struct Summer {
+    pub inputs: Vec<Term>,
     /// 1, or 1/a with a feedback pot of setting a.
     pub scale: f64,
     pub limits: Option<(f64, f64)>,
@@ -22,26 +41,74 @@ pub struct Summer<S> {
     pub feedback: Option<(String, Location)>,
 }
 
-impl Summer<Term> {
-    #[inline(always)]
-    pub fn eval(&self, v: &[f64]) -> f64 {
-        let y = -self.scale * sum(&self.inputs, v);
+impl Component for Summer {
+    fn inputs(&self) -> Vec<Term> {
+        self.inputs.clone()
+    }
+    fn inputs_mut(&mut self) -> Vec<&mut Term> {
+        self.inputs.iter_mut().collect()
+    }
+    /// A feedback limiter holds the output within full scale.
+    fn can_overload(&self) -> bool {
+        self.limits.is_none()
+    }
+    /// A unit inverter: its readers read −u.
+    fn alias(&self) -> Option<Term> {
+        match self.inputs[..] {
+            [t] if self.feedback.is_none() && self.limits.is_none() && t.gain.abs() == 1.0 => {
+                Some(Term { src: t.src, gain: -t.gain })
+            }
+            _ => None,
+        }
+    }
+    fn value(&self, at: &At) -> f64 {
+        let y = -self.scale * sum(&self.inputs, at.v);
         match self.limits {
             Some((lo, hi)) => y.clamp(lo, hi),
             None => y,
         }
     }
+    fn inline(&self) -> bool {
+        true
+    }
+    /// −scale·Σ: without a feedback pot scale is 1, the sum's gains negated; with one, the
+    /// gains as they are and −scale after them.
+    fn layout(&self, w: &mut Walk) {
+        w.shape(self.feedback.is_some());
+        if self.feedback.is_some() {
+            w.terms(&self.inputs);
+            w.push(-self.scale);
+        } else {
+            w.negated_terms(&self.inputs);
+        }
+        w.shape(self.limits.is_some());
+        if let Some((lo, hi)) = self.limits {
+            w.push(lo);
+            w.push(hi);
+        }
+    }
+    fn emit(&self, e: &mut Emitter, _: usize) -> Value {
+        let s = e.sum(&self.inputs);
+        let y = if self.feedback.is_some() { e.times(s) } else { s };
+        match self.limits {
+            Some(_) => {
+                let (lo, hi) = (e.num(), e.num());
+                e.clamp(y, lo, hi)
+            }
+            None => y,
+        }
+    }
 }
 
-pub fn build(ctx: &mut Ctx) -> Option<Block<Input>> {
+fn build(ctx: &mut Ctx) -> Option<Box<dyn Component>> {
     ctx.keys(&["input", "inputs", "feedback", "limits", "description"]);
     let inputs = ctx.inputs(1);
     let feedback = ctx.field("feedback").map(|n| (n.as_str().unwrap_or_default().to_string(), n.location.clone()));
     let limits = ctx.limits(true)?;
-    (!inputs.is_empty()).then_some(Block::Summer(Summer { inputs, scale: 1.0, limits, feedback }))
+    (!inputs.is_empty()).then(|| Box::new(Summer { inputs, scale: 1.0, limits, feedback }) as Box<dyn Component>)
 }
 
-pub fn build_inverter(ctx: &mut Ctx) -> Option<Block<Input>> {
+fn build_inverter(ctx: &mut Ctx) -> Option<Box<dyn Component>> {
     ctx.keys(&["input", "description"]);
     let inputs = ctx.inputs(1);
     if inputs.len() != 1 || inputs[0].gain != 1.0 {
@@ -54,5 +121,5 @@ pub fn build_inverter(ctx: &mut Ctx) -> Option<Block<Input>> {
         }
         return None;
     }
-    Some(Block::Summer(Summer { inputs, scale: 1.0, limits: None, feedback: None }))
+    Some(Box::new(Summer { inputs, scale: 1.0, limits: None, feedback: None }))
 }

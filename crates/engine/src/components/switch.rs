@@ -1,19 +1,58 @@
 //! Electronic switch: `y = positive` while `control > 0`, else `negative` (ground when
 //! `negative` is not connected). The control is usually a comparator.
 
-use super::{Block, Term};
-use crate::build::{Ctx, Input};
+use super::component::{At, Component, Kind, Look};
+use crate::build::Ctx;
+use crate::jit::{emitter::Emitter, walk::Walk};
+use crate::signal::Term;
+use cranelift_codegen::ir::Value;
+
+pub const KIND: Kind = Kind {
+    name: "switch",
+    summary: "electronic switch: `positive` when control > 0, else `negative`",
+    build,
+    ports: &[("control", "ctl"), ("positive", "+"), ("negative", "−")],
+    look: |_| Look::new("switch"),
+};
 
 #[derive(Debug, Clone, PartialEq)]
-pub struct Switch<S> {
-    pub control: S,
-    pub positive: S,
-    pub negative: Option<S>,
+pub struct Switch {
+    pub control: Term,
+    pub positive: Term,
+    pub negative: Option<Term>,
 }
 
-impl Switch<Term> {
-    #[inline(always)]
-    pub fn eval(&self, v: &[f64]) -> f64 {
+impl Component for Switch {
+    fn inputs(&self) -> Vec<Term> {
+        [Some(self.control), Some(self.positive), self.negative].into_iter().flatten().collect()
+    }
+    fn inputs_mut(&mut self) -> Vec<&mut Term> {
+        [Some(&mut self.control), Some(&mut self.positive), self.negative.as_mut()].into_iter().flatten().collect()
+    }
+    fn inline(&self) -> bool {
+        true
+    }
+    fn layout(&self, w: &mut Walk) {
+        w.term(&self.control);
+        w.term(&self.positive);
+        w.shape(self.negative.is_some());
+        if let Some(n) = &self.negative {
+            w.term(n);
+        }
+    }
+    fn emit(&self, e: &mut Emitter, _: usize) -> Value {
+        let c = e.read(&self.control);
+        let pos = e.read(&self.positive);
+        let neg = match &self.negative {
+            Some(n) => e.read(n),
+            None => e.f64(0.0),
+        };
+        let zero = e.f64(0.0);
+        let on = e.gt(c, zero);
+        e.select(on, pos, neg)
+    }
+    fn value(&self, at: &At) -> f64 {
+        let v = at.v;
         if self.control.read(v) > 0.0 {
             self.positive.read(v)
         } else {
@@ -22,10 +61,10 @@ impl Switch<Term> {
     }
 }
 
-pub fn build(ctx: &mut Ctx) -> Option<Block<Input>> {
+fn build(ctx: &mut Ctx) -> Option<Box<dyn Component>> {
     ctx.keys(&["control", "positive", "negative", "description"]);
     let control = ctx.port("control");
     let positive = ctx.port("positive");
     let negative = if ctx.field("negative").is_some() { Some(ctx.port("negative")?) } else { None };
-    Some(Block::Switch(Switch { control: control?, positive: positive?, negative }))
+    Some(Box::new(Switch { control: control?, positive: positive?, negative }))
 }

@@ -5,34 +5,70 @@
 //! the control crosses zero (on both methods), so the held value is the input *at* that
 //! instant, not at the end of a step.
 
-use super::{Block, Term};
-use crate::build::{Ctx, Input};
+use super::component::{At, Component, Hold, Kind, Look, Lowering, Positive};
+use crate::build::Ctx;
+use crate::jit::{emitter::Emitter, walk::Walk};
+use crate::signal::Term;
+use cranelift_codegen::ir::Value;
+
+pub const KIND: Kind = Kind {
+    name: "track_hold",
+    summary: "tracks its input while control > 0, holds otherwise",
+    build,
+    ports: &[("input", ""), ("control", "ctl")],
+    look: |_| Look::new("hold").inside("T/H"),
+};
 
 #[derive(Debug, Clone, PartialEq)]
-pub struct TrackHold<S> {
-    pub input: S,
-    pub control: S,
+pub struct TrackHold {
+    pub input: Term,
+    pub control: Term,
     /// Index among the program's switches (tracking or holding).
     pub slot: u32,
     /// Index among the program's held values.
     pub hold: u32,
 }
 
-impl TrackHold<Term> {
-    #[inline(always)]
-    pub fn eval(&self, v: &[f64], switches: &[f64], held: &[f64]) -> f64 {
-        if switches[self.slot as usize] > 0.0 {
-            self.input.read(v)
+impl Component for TrackHold {
+    fn inputs(&self) -> Vec<Term> {
+        vec![self.input, self.control]
+    }
+    fn inputs_mut(&mut self) -> Vec<&mut Term> {
+        vec![&mut self.input, &mut self.control]
+    }
+    fn lower(&mut self, signal: u32, l: &mut Lowering) {
+        self.slot = l.switch(signal, Box::new(Positive(self.control, None)));
+        self.hold = l.next_held();
+        l.hold(Hold::Track { input: self.input, switch: self.slot, slot: self.hold }, 1);
+    }
+    fn value(&self, at: &At) -> f64 {
+        if at.sw[self.slot as usize] > 0.0 {
+            self.input.read(at.v)
         } else {
-            held[self.hold as usize]
+            at.held[self.hold as usize]
         }
+    }
+    fn inline(&self) -> bool {
+        true
+    }
+    fn layout(&self, w: &mut Walk) {
+        w.shape((self.slot, self.hold));
+        w.term(&self.input);
+    }
+    fn emit(&self, e: &mut Emitter, _: usize) -> Value {
+        let s = e.switch(self.slot);
+        let i = e.read(&self.input);
+        let h = e.held(self.hold);
+        let zero = e.f64(0.0);
+        let tracking = e.gt(s, zero);
+        e.select(tracking, i, h)
     }
 }
 
-pub fn build(ctx: &mut Ctx) -> Option<Block<Input>> {
+fn build(ctx: &mut Ctx) -> Option<Box<dyn Component>> {
     ctx.keys(&["input", "control", "description"]);
     let inputs = ctx.inputs(1);
     let control = ctx.port("control");
     let input = super::function::single(ctx, inputs)?;
-    Some(Block::TrackHold(TrackHold { input, control: control?, slot: 0, hold: 0 }))
+    Some(Box::new(TrackHold { input, control: control?, slot: 0, hold: 0 }))
 }

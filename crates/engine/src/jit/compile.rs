@@ -11,9 +11,8 @@
 //!   at once, on the values in registers.
 
 use super::emitter::Emitter;
-use super::layout::{fused_trig, inline_command, inline_function};
-use super::{Code, Frame};
-use crate::components::{Block, Term};
+use super::frame::Frame;
+use super::Code;
 use crate::program::Program;
 use cranelift_codegen::ir::types::{F64, I32};
 use cranelift_codegen::ir::{AbiParam, InstBuilder, MemFlagsData, UserFuncName, Value};
@@ -31,21 +30,6 @@ enum What {
     Within,
     Step,
     End,
-}
-
-/// The blocks native code calls back to the interpreter for.
-fn called_back(op: &Block<Term>) -> bool {
-    match op {
-        Block::Divider(_)
-        | Block::SSurface(_)
-        | Block::Delay(_)
-        | Block::Backlash(_)
-        | Block::Noise(_)
-        | Block::Select(_) => true,
-        Block::Function(f) => !inline_function(&f.function),
-        Block::Command(c) => inline_command(c).is_none(),
-        _ => false,
-    }
 }
 
 /// Compiles `p`; why not when the host has no code generator or the code cannot be made.
@@ -87,11 +71,11 @@ pub(crate) fn compile(
         module.declare_function("pb_call_op", Linkage::Import, &callback).map_err(failed)?,
         module.declare_function("pb_sincos", Linkage::Import, &both).map_err(failed)?,
     ];
-    let fused = fused_trig(p);
+    let fused = crate::components::sincos::pairs(&p.ops);
     // Which signals a called-back block reads: even the rates-only evaluation stores those.
     let mut read_back = vec![false; p.signals];
     for (_, op) in &p.ops {
-        if called_back(op) {
+        if !op.inline() {
             for t in op.inputs() {
                 read_back[t.src as usize] = true;
             }

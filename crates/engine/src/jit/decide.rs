@@ -3,8 +3,7 @@
 //! the signals just computed or, when none are, from the signal buffer.
 
 use super::emitter::Emitter;
-use crate::components::Gate;
-use crate::program::{Guard, Program};
+use crate::program::Program;
 use cranelift_codegen::ir::condcodes::{FloatCC, IntCC};
 use cranelift_codegen::ir::types::{I32, I8};
 use cranelift_codegen::ir::{InstBuilder, Value};
@@ -13,55 +12,12 @@ impl Emitter<'_, '_> {
     /// The modes the signals call for (`Program::live`), written to the frame's outputs; the
     /// returned value is 1 when any differs from the present ones.
     pub fn live(&mut self, p: &Program, xs: &[Value]) -> Value {
-        let (one, minus, zero) = (self.b.ins().f64const(1.0), self.b.ins().f64const(-1.0), self.b.ins().f64const(0.0));
+        let zero = self.b.ins().f64const(0.0);
         let mut differs = self.b.ins().iconst(I32, 0);
         for (k, (_, g)) in p.guards.iter().enumerate() {
             let sw = self.sw;
             let now = self.at(sw, k as u32);
-            let s = match g {
-                Guard::Comparator(terms) => {
-                    let s = self.sum(terms);
-                    let pos = self.gt(s, zero);
-                    self.b.ins().select(pos, one, minus)
-                }
-                Guard::Relay { inputs, .. } => {
-                    let s = self.sum(inputs);
-                    let (on, off) = (self.num(), self.num());
-                    let above = self.gt(s, on);
-                    let below = self.b.ins().fcmp(FloatCC::LessThan, s, off);
-                    let inner = self.b.ins().select(below, minus, now);
-                    self.b.ins().select(above, one, inner)
-                }
-                Guard::Track { control } | Guard::Mode { control, .. } => {
-                    let c = self.read(control);
-                    let pos = self.gt(c, zero);
-                    self.b.ins().select(pos, one, minus)
-                }
-                Guard::Logic { gate, inputs } => {
-                    // As `logic::decide`: every (and), any (or), none (not) of the inputs > 0.
-                    let mut truth: Option<Value> = None;
-                    for t in inputs {
-                        let u = self.read(t);
-                        let pos = self.gt(u, zero);
-                        truth = Some(match (truth, gate) {
-                            (None, _) => pos,
-                            (Some(a), Gate::And) => self.b.ins().band(a, pos),
-                            (Some(a), _) => self.b.ins().bor(a, pos),
-                        });
-                    }
-                    let truth = truth.expect("a gate has an input");
-                    let (yes, no) = if *gate == Gate::Not { (minus, one) } else { (one, minus) };
-                    self.b.ins().select(truth, yes, no)
-                }
-                Guard::FlipFlop { set, reset, .. } => {
-                    let s = self.read(set);
-                    let r = self.read(reset);
-                    let set_on = self.gt(s, zero);
-                    let reset_on = self.gt(r, zero);
-                    let inner = self.b.ins().select(set_on, one, now);
-                    self.b.ins().select(reset_on, minus, inner)
-                }
-            };
+            let s = g.emit(self, now);
             let ne = self.b.ins().fcmp(FloatCC::NotEqual, s, now);
             let ne = self.b.ins().uextend(I32, ne);
             differs = self.b.ins().bor(differs, ne);

@@ -1,18 +1,19 @@
-//! The emitter of one evaluation: every block, computing exactly what the interpreter's
-//! does, in the same order of operations, each number read from the laid-out array in
-//! `layout.rs`'s order; the signals and rates as SSA values, stored where asked.
+//! What a block's native code is written with: the SSA values of the signals computed so
+//! far, the next number of the laid-out array (±1 left out), the frame's buffers, and the few
+//! operations every block needs (read an input, sum, compare, clamp, call back). A block
+//! computes exactly what its interpreted value does, in the same order of operations, each
+//! number read in the order its `layout` laid it out.
 
-use super::layout::{inline_command, inline_function, Unit};
-use super::Frame;
-use crate::components::{Block, Function, Term};
-use crate::program::Program;
-use cranelift_codegen::ir::condcodes::{FloatCC, IntCC};
-use cranelift_codegen::ir::types::{F64, F64X2, I32};
-use cranelift_codegen::ir::{FuncRef, InstBuilder, MemFlagsData, StackSlotData, StackSlotKind, Type, Value};
+use super::frame::Frame;
+use super::walk::Unit;
+use crate::signal::Term;
+use cranelift_codegen::ir::condcodes::FloatCC;
+use cranelift_codegen::ir::types::{F64, I32};
+use cranelift_codegen::ir::{FuncRef, InstBuilder, MemFlagsData, Type, Value};
 use cranelift_frontend::FunctionBuilder;
 use std::mem::offset_of;
 
-pub(super) struct Emitter<'a, 'b> {
+pub struct Emitter<'a, 'b> {
     pub b: &'a mut FunctionBuilder<'b>,
     pub mf: MemFlagsData,
     pub frame: Value,
@@ -181,277 +182,32 @@ impl<'a, 'b> Emitter<'a, 'b> {
         }
     }
 
-    /// Every signal from the states `xs` (their values), each stored when `store[s]`; the
-    /// numbers are read from the first. `tp`: the instant to hand called-back blocks, when
-    /// the frame's is not it.
-    pub fn signals(&mut self, p: &Program, xs: &[Value], store: &[bool], tp: Option<Value>) {
-        self.next = 0;
-        self.sig.iter_mut().for_each(|s| *s = None);
-        if let Some(tp) = tp {
-            self.b.ins().store(self.mf, tp, self.frame, offset_of!(Frame, tp) as i32);
-        }
-        for (k, (dst, _)) in p.states.iter().enumerate() {
-            self.set(*dst, xs[k], store[*dst as usize]);
-        }
-        for (i, (dst, op)) in p.ops.iter().enumerate() {
-            let y = self.block(i as u32, op);
-            self.set(*dst, y, store[*dst as usize]);
-        }
+    /// A call back to the interpreter for op `index` (`Component::value`).
+    pub fn call_back(&mut self, index: usize) -> Value {
+        let i = self.b.ins().iconst(I32, index as i64);
+        let call = self.b.ins().call(self.call, &[self.frame, i]);
+        self.b.inst_results(call)[0]
     }
 
-    /// The state rates from the signals just computed: −Σ gᵢ·uᵢ, or 0 on a stop (`free[k]`:
-    /// the state is off its stops).
-    pub fn rates(&mut self, p: &Program, free: &[Value]) -> Vec<Value> {
-        let mut rates = Vec::with_capacity(p.states.len());
-        for (k, (_, integ)) in p.states.iter().enumerate() {
-            let rate = self.sum(&integ.inputs); // negated gains: −Σ gᵢ·uᵢ
-            let zero = self.b.ins().f64const(0.0);
-            rates.push(self.b.ins().select(free[k], rate, zero));
-        }
-        rates
+    /// A switch's present value.
+    pub fn switch(&mut self, slot: u32) -> Value {
+        let sw = self.sw;
+        self.at(sw, slot)
     }
 
-    /// Whether each state is off its stops and in OPERATE (neither IC nor HOLD), from the
-    /// frame's modes.
-    pub fn free(&mut self, p: &Program) -> Vec<Value> {
-        p.states
-            .iter()
-            .enumerate()
-            .map(|(k, (_, integ))| {
-                let stop = self.b.ins().sload8(I32, self.mf, self.stops, k as i32);
-                let mut free = self.b.ins().icmp_imm_s(IntCC::Equal, stop, 0);
-                for (_, slot) in integ.ic_control.iter().chain(&integ.hold) {
-                    let sw = self.sw;
-                    let s = self.at(sw, *slot);
-                    let zero = self.b.ins().f64const(0.0);
-                    // Not in the mode: !(s > 0).
-                    let off = self.b.ins().fcmp(FloatCC::UnorderedOrLessThanOrEqual, s, zero);
-                    free = self.b.ins().band(free, off);
-                }
-                free
-            })
-            .collect()
+    /// A held value.
+    pub fn held(&mut self, slot: u32) -> Value {
+        let held = self.held;
+        self.at(held, slot)
     }
 
-    /// The states from the frame's `x`.
-    pub fn states(&mut self, p: &Program, base: Value) -> Vec<Value> {
-        (0..p.states.len() as u32).map(|k| self.at(base, k)).collect()
+    /// A constant.
+    pub fn f64(&mut self, x: f64) -> Value {
+        self.b.ins().f64const(x)
     }
 
-    /// Stores `values` at `base` in pairs, so that the step's vector loads of them forward
-    /// from whole stores.
-    pub fn store_pairs(&mut self, values: &[Value], base: Value) {
-        for (j, pair) in values.chunks(2).enumerate() {
-            match pair {
-                [a, b] => {
-                    let v = self.b.ins().scalar_to_vector(F64X2, *a);
-                    let v = self.b.ins().insertlane(v, *b, 1);
-                    self.b.ins().store(self.mf, v, base, 16 * j as i32);
-                }
-                [a] => {
-                    self.b.ins().store(self.mf, *a, base, 16 * j as i32);
-                }
-                _ => unreachable!(),
-            }
-        }
-    }
-
-    pub fn block(&mut self, index: u32, op: &Block<Term>) -> Value {
-        match op {
-            Block::Potentiometer(b) => {
-                let a = self.factor();
-                let u = self.read(&b.input);
-                match a {
-                    (_, Some(a)) => self.b.ins().fmul(a, u),
-                    (Unit::One, None) => u,
-                    (_, None) => self.b.ins().fneg(u),
-                }
-            }
-            Block::Summer(b) => {
-                // The layout holds the gains negated (no feedback pot), or −scale after them.
-                let s = self.sum(&b.inputs);
-                let y = if b.feedback.is_some() { self.times(s) } else { s };
-                match b.limits {
-                    Some(_) => {
-                        let (lo, hi) = (self.num(), self.num());
-                        self.clamp(y, lo, hi)
-                    }
-                    None => y,
-                }
-            }
-            Block::Constant(_) => self.num(),
-            Block::Multiplier(b) => {
-                let a = self.read(&b.a);
-                let c = self.read(&b.b);
-                self.b.ins().fmul(a, c)
-            }
-            Block::Function(b) if inline_function(&b.function) => {
-                let u = self.read(&b.input);
-                self.function(&b.function, u)
-            }
-            Block::Limiter(b) => {
-                let u = self.read(&b.input);
-                let (lo, hi) = (self.num(), self.num());
-                self.clamp(u, lo, hi)
-            }
-            Block::DeadZone(b) => {
-                let u = self.read(&b.input);
-                let (up, lo) = match &b.bias {
-                    Some((a, c)) => {
-                        let a = self.read(a);
-                        let a = self.b.ins().fabs(a);
-                        let c = self.read(c);
-                        let c = self.b.ins().fabs(c);
-                        (a, c)
-                    }
-                    None => {
-                        let w = self.num();
-                        (w, w)
-                    }
-                };
-                let above = self.gt(u, up);
-                let neg_lo = self.b.ins().fneg(lo);
-                let below = self.b.ins().fcmp(FloatCC::LessThan, u, neg_lo);
-                let minus = self.b.ins().fsub(u, up);
-                let plus = self.b.ins().fadd(u, lo);
-                let zero = self.b.ins().f64const(0.0);
-                let inner = self.b.ins().select(below, plus, zero);
-                self.b.ins().select(above, minus, inner)
-            }
-            Block::Comparator(b) => {
-                let sw = self.sw;
-                self.at(sw, b.slot)
-            }
-            Block::Relay(b) => {
-                let sw = self.sw;
-                self.at(sw, b.slot)
-            }
-            Block::Switch(b) => {
-                let c = self.read(&b.control);
-                let pos = self.read(&b.positive);
-                let neg = match &b.negative {
-                    Some(n) => self.read(n),
-                    None => self.b.ins().f64const(0.0),
-                };
-                let zero = self.b.ins().f64const(0.0);
-                let on = self.gt(c, zero);
-                self.b.ins().select(on, pos, neg)
-            }
-            Block::SinCos(b) => {
-                let u = self.read(&b.input);
-                let fs = self.num();
-                if let Some(y) = self.pending[index as usize].take() {
-                    return y; // computed with its partner
-                }
-                let a = self.b.ins().fmul(u, fs);
-                let k = self.b.ins().f64const(std::f64::consts::PI / 180.0);
-                let r = self.b.ins().fmul(a, k);
-                match self.fused[index as usize] {
-                    Some(partner) => {
-                        let slot =
-                            self.b.create_sized_stack_slot(StackSlotData::new(StackSlotKind::ExplicitSlot, 16, 3));
-                        let ptr = self.ptr;
-                        let (ps, pc) = (self.b.ins().stack_addr(ptr, slot, 0), self.b.ins().stack_addr(ptr, slot, 8));
-                        self.b.ins().call(self.sincos, &[r, ps, pc]);
-                        let (s, c) =
-                            (self.b.ins().stack_load(ptr, F64, slot, 0), self.b.ins().stack_load(ptr, F64, slot, 8));
-                        let (mine, theirs) = if b.cosine { (c, s) } else { (s, c) };
-                        self.pending[partner] = Some(theirs);
-                        mine
-                    }
-                    None => {
-                        let f = if b.cosine { self.cos } else { self.sin };
-                        let call = self.b.ins().call(f, &[r]);
-                        self.b.inst_results(call)[0]
-                    }
-                }
-            }
-            Block::TrackHold(b) => {
-                let sw = self.sw;
-                let s = self.at(sw, b.slot);
-                let i = self.read(&b.input);
-                let held = self.held;
-                let h = self.at(held, b.hold);
-                let zero = self.b.ins().f64const(0.0);
-                let tracking = self.gt(s, zero);
-                self.b.ins().select(tracking, i, h)
-            }
-            Block::SampleHold(b) => {
-                let held = self.held;
-                self.at(held, b.slot)
-            }
-            Block::Command(c) if inline_command(c).is_some() => {
-                // The value on the piece that holds at the step's start, as `Command::eval`.
-                let v = match inline_command(c) {
-                    Some(0) => self.num(),
-                    Some(n) => {
-                        let mut y = self.b.ins().f64const(0.0);
-                        for _ in 0..n {
-                            let (t, v) = (self.num(), self.num());
-                            let on = self.b.ins().fcmp(FloatCC::LessThanOrEqual, t, self.pp);
-                            y = self.b.ins().select(on, v, y);
-                        }
-                        y
-                    }
-                    None => unreachable!(),
-                };
-                let fs = self.num();
-                self.b.ins().fdiv(v, fs)
-            }
-            Block::Logic(b) => {
-                let sw = self.sw;
-                self.at(sw, b.slot)
-            }
-            Block::FlipFlop(b) => {
-                let sw = self.sw;
-                self.at(sw, b.slot)
-            }
-            Block::Command(_)
-            | Block::Divider(_)
-            | Block::Function(_)
-            | Block::SSurface(_)
-            | Block::Delay(_)
-            | Block::Backlash(_)
-            | Block::Noise(_)
-            | Block::Select(_) => {
-                let i = self.b.ins().iconst(I32, i64::from(index));
-                let call = self.b.ins().call(self.call, &[self.frame, i]);
-                self.b.inst_results(call)[0]
-            }
-            Block::Integrator(_) => unreachable!("integrators are states"),
-        }
-    }
-
-    /// The inline function generators, as `Function::apply` computes them.
-    pub fn function(&mut self, f: &Function, u: Value) -> Value {
-        let ins = self.b.ins();
-        match f {
-            Function::Abs => ins.fabs(u),
-            Function::Sign => {
-                let (one, minus, zero) =
-                    (self.b.ins().f64const(1.0), self.b.ins().f64const(-1.0), self.b.ins().f64const(0.0));
-                let pos = self.gt(u, zero);
-                let neg = self.b.ins().fcmp(FloatCC::LessThan, u, zero);
-                let inner = self.b.ins().select(neg, minus, zero);
-                self.b.ins().select(pos, one, inner)
-            }
-            Function::SqrtAbs => {
-                let a = ins.fabs(u);
-                self.b.ins().sqrt(a)
-            }
-            Function::SignedSqrt => {
-                let a = ins.fabs(u);
-                let r = self.b.ins().sqrt(a);
-                self.b.ins().fcopysign(r, u)
-            }
-            Function::XAbsX => {
-                let a = ins.fabs(u);
-                self.b.ins().fmul(u, a)
-            }
-            Function::Square => ins.fmul(u, u),
-            Function::Table(_) | Function::Log { .. } | Function::Exp { .. } | Function::Tanh { .. } => {
-                unreachable!("called back for")
-            }
-        }
+    /// `c ? a : b`.
+    pub fn select(&mut self, c: Value, a: Value, b: Value) -> Value {
+        self.b.ins().select(c, a, b)
     }
 }

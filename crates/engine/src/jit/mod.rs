@@ -13,37 +13,18 @@
 //! log/exp/tanh, the S-surface, delays, backlashes, noise, min/max selectors). It reads every number from the program's laid-out array (`layout.rs`), so a
 //! live setting reuses the code.
 
+mod body;
 mod compile;
 mod decide;
-mod emitter;
+pub mod emitter;
+mod frame;
 mod layout;
+pub mod walk;
+
+use frame::Frame;
 
 use crate::program::{Modes, NativeCode, Program};
 use std::sync::Arc;
-
-/// What native code is handed: the instant, the buffers, the numbers and the program (for
-/// the blocks it calls back for). Its layout is the code's contract.
-#[repr(C)]
-pub(crate) struct Frame {
-    pub tp: f64,
-    pub pp: f64,
-    pub x: *const f64,
-    pub v: *mut f64,
-    pub dx: *mut f64,
-    pub switches: *const f64,
-    pub stops: *const i8,
-    pub held: *const f64,
-    pub consts: *const f64,
-    pub program: *const Program,
-    /// Where the mode decision writes the modes the signals call for.
-    pub out_switches: *mut f64,
-    pub out_stops: *mut i8,
-    /// A whole step: its start (machine time), size, β, and where the new state goes.
-    pub t: f64,
-    pub h: f64,
-    pub beta: f64,
-    pub x1: *mut f64,
-}
 
 impl Frame {
     fn new(p: &Program, consts: &[f64]) -> Frame {
@@ -57,7 +38,7 @@ impl Frame {
             stops: std::ptr::null(),
             held: std::ptr::null(),
             consts: consts.as_ptr(),
-            program: p,
+            program: (p as *const Program).cast(),
             out_switches: std::ptr::null_mut(),
             out_stops: std::ptr::null_mut(),
             t: 0.0,
@@ -293,11 +274,11 @@ unsafe extern "C" fn call_op(frame: *const Frame, op: u32) -> f64 {
     // SAFETY: the caller (native code) passes the frame it was given, which `Native::eval`
     // built from slices sized for the program.
     let f = unsafe { &*frame };
-    let p = unsafe { &*f.program };
+    let p = unsafe { &*f.program.cast::<Program>() };
     let v = unsafe { std::slice::from_raw_parts(f.v, p.signals) };
     let sw = unsafe { std::slice::from_raw_parts(f.switches, p.guards.len()) };
     let held = unsafe { std::slice::from_raw_parts(f.held, p.held_len) };
-    crate::program::op_value(&p.ops[op as usize].1, f.tp, f.pp, v, sw, held)
+    crate::program::op_value(&*p.ops[op as usize].1, f.tp, f.pp, v, sw, held)
 }
 
 // The C library's own sine and cosine: the functions `f64::sin` and `f64::cos` call, so native

@@ -54,6 +54,34 @@ pub enum Symbol {
     Block,
 }
 
+impl Symbol {
+    /// Every symbol, with the name a caller may give it by.
+    pub const NAMED: &[(&str, Symbol)] = &[
+        ("summer", Symbol::Summer),
+        ("inverter", Symbol::Inverter),
+        ("integrator", Symbol::Integrator),
+        ("pot", Symbol::Pot),
+        ("multiplier", Symbol::Multiplier),
+        ("divider", Symbol::Divider),
+        ("function", Symbol::Function),
+        ("comparator", Symbol::Comparator),
+        ("switch", Symbol::Switch),
+        ("constant", Symbol::Constant),
+        ("command", Symbol::Command),
+        ("limiter", Symbol::Limiter),
+        ("dead_zone", Symbol::DeadZone),
+        ("sincos", Symbol::SinCos),
+        ("hold", Symbol::Hold),
+        ("relay", Symbol::Relay),
+        ("block", Symbol::Block),
+    ];
+
+    /// The symbol of that name; a plain box for a name it does not know.
+    pub fn named(name: &str) -> Symbol {
+        Symbol::NAMED.iter().find(|(n, _)| *n == name).map_or(Symbol::Block, |(_, s)| *s)
+    }
+}
+
 /// One component.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Node {

@@ -1,0 +1,26 @@
+//! The frame native code is handed: its layout is the code's contract.
+
+/// What native code is handed: the instant, the buffers, the numbers and the program (for
+/// the blocks it calls back for). Its layout is the code's contract.
+#[repr(C)]
+pub struct Frame {
+    pub tp: f64,
+    pub pp: f64,
+    pub x: *const f64,
+    pub v: *mut f64,
+    pub dx: *mut f64,
+    pub switches: *const f64,
+    pub stops: *const i8,
+    pub held: *const f64,
+    pub consts: *const f64,
+    /// The program (a `*const Program`), for the blocks native code calls back for.
+    pub program: *const (),
+    /// Where the mode decision writes the modes the signals call for.
+    pub out_switches: *mut f64,
+    pub out_stops: *mut i8,
+    /// A whole step: its start (machine time), size, β, and where the new state goes.
+    pub t: f64,
+    pub h: f64,
+    pub beta: f64,
+    pub x1: *mut f64,
+}
