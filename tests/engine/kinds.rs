@@ -3,7 +3,8 @@
 use super::components::{check, sweep};
 use crate::support::machine;
 use approx::assert_abs_diff_eq;
-use patchboard_engine::{Method, RunConfig};
+use patchboard_engine::board::Board;
+use patchboard_engine::{BuildOptions, Machine, Method, RunConfig};
 
 #[test]
 fn log_exp_and_tanh_generators() {
@@ -164,4 +165,70 @@ fn noise_is_seeded_band_limited_and_of_its_rms() {
     }
     let d = noise("rms: 0.2, bandwidth: 5, seed: 8", 200.0, 1e-3, 0.01, Method::Rk4);
     assert!(a.iter().zip(&d).filter(|(x, y)| (*x - *y).abs() > 0.05).count() > a.len() / 2);
+}
+
+/// A kind is its own file and its line in the registry: the quantizer was added so, and nothing
+/// else in the sources names it. It is listed by `patchboard kinds`, builds, runs to its
+/// equation, is computed inline by native code to the interpreter's bits, is drawn with its
+/// wire, and refuses a bad field at its line.
+#[test]
+fn a_kind_is_one_file_and_one_line_of_the_registry() {
+    let named: Vec<String> = ["patch", "engine", "plot", "diagnose", "cli"]
+        .iter()
+        .flat_map(|c| sources(&crate::support::root().join("crates").join(c).join("src")))
+        .filter(|(_, text)| text.contains("quantizer"))
+        .map(|(path, _)| path)
+        .collect();
+    assert_eq!(named, ["crates/engine/src/components/mod.rs", "crates/engine/src/components/quantizer.rs"]);
+
+    let kinds = std::process::Command::new(env!("CARGO_BIN_EXE_patchboard")).arg("kinds").output().unwrap();
+    assert!(String::from_utf8_lossy(&kinds.stdout).lines().any(|l| l.starts_with("quantizer ")));
+
+    check("  out: {kind: quantizer, input: u, step: 0.25}", |u| 0.25 * (u / 0.25).round_ties_even());
+    let yaml = "inputs:\n  u: {default: {ramp: [[0, -1], [2, 1]]}}\ncomponents:\n  u: {kind: command, input: u}\n  out: {kind: quantizer, input: u*0.9, step: 0.0078125}\npens:\n  - {id: out, signal: out}\n";
+    let patch = patchboard_patch::Patch::parse(yaml, std::path::Path::new("adc.yaml")).unwrap();
+    let build = |interpret| Machine::build(&patch, &BuildOptions { interpret, ..BuildOptions::default() }).unwrap();
+    let (native, interpreted) = (build(false), build(true));
+    // Native code computes it itself (the ramp it reads is called back for).
+    assert!(native.program().is_native());
+    assert_eq!(native.called_back(), [("u", "command")]);
+    let cfg = RunConfig { t_end: 2.0, dt: 1e-3, sample: 1e-3, ..RunConfig::default() };
+    let (a, b) = (native.run(&cfg).unwrap().recording, interpreted.run(&cfg).unwrap().recording);
+    let bits =
+        |r: &patchboard_engine::Recording| r.column("out").unwrap().iter().map(|y| y.to_bits()).collect::<Vec<_>>();
+    assert_eq!(bits(&a), bits(&b));
+    assert!(a.column("out").unwrap().iter().all(|y| (y / 0.0078125).fract() == 0.0));
+
+    let board = Board::of(&patch, None);
+    assert!(board.wires.iter().any(|w| w.from == "u" && w.to == "out" && w.label.as_deref() == Some("0.9")));
+    let part = board.parts.iter().find(|p| p.id == "out").unwrap();
+    assert_eq!(
+        (part.look.inside.as_deref(), part.look.lines.as_slice()),
+        (Some("Q"), &["step 0.0078125".to_string()][..])
+    );
+
+    let bad =
+        patchboard_patch::Patch::parse(&yaml.replace("0.0078125", "2"), std::path::Path::new("adc.yaml")).unwrap();
+    let err = Machine::build(&bad, &BuildOptions::default()).unwrap_err().to_string();
+    assert!(err.contains("adc.yaml:5") && err.contains("quantizer step of 2 is outside (0, 1]"), "{err}");
+}
+
+/// Every `.rs` file under `dir`, as (path from the repository's root, text).
+fn sources(dir: &std::path::Path) -> Vec<(String, String)> {
+    let root = crate::support::root();
+    let mut out = Vec::new();
+    let mut stack = vec![dir.to_path_buf()];
+    while let Some(d) = stack.pop() {
+        for entry in std::fs::read_dir(&d).unwrap() {
+            let path = entry.unwrap().path();
+            if path.is_dir() {
+                stack.push(path);
+            } else if path.extension().is_some_and(|x| x == "rs") {
+                let rel = path.strip_prefix(&root).unwrap().to_string_lossy().into_owned();
+                out.push((rel, std::fs::read_to_string(&path).unwrap()));
+            }
+        }
+    }
+    out.sort();
+    out
 }

@@ -24,6 +24,7 @@ pub mod min_max;
 pub mod multiplier;
 pub mod noise;
 pub mod potentiometer;
+pub mod quantizer;
 pub mod relay;
 pub mod s_surface;
 pub mod sample_hold;
@@ -71,6 +72,7 @@ pub const KINDS: &[Kind] = &[
     flip_flop::KIND,
     min_max::MAX,
     min_max::MIN,
+    quantizer::KIND,
 ];
 
 /// The kind of that name.
