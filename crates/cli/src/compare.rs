@@ -6,27 +6,10 @@ use crate::args::CompareArgs;
 use crate::charts;
 use crate::output::{write_atomic, Outputs};
 use crate::setup::{build_machine, load_with_dials, run_config, run_machine};
+use patchboard_engine::csv;
+use patchboard_engine::stats::PenStats;
 use patchboard_patch::Patch;
 use patchboard_plot::{Chart, Lane, Trace};
-
-/// What the table reports of one pen in one run.
-#[derive(Debug, Clone, Copy)]
-struct Stats {
-    peak: f64,
-    rms: f64,
-    travel: f64,
-    rises: usize,
-}
-
-fn stats(v: &[f64]) -> Stats {
-    let n = v.len().max(1) as f64;
-    Stats {
-        peak: v.iter().fold(0.0f64, |a, x| a.max(x.abs())),
-        rms: (v.iter().map(|x| x * x).sum::<f64>() / n).sqrt(),
-        travel: v.windows(2).map(|w| (w[1] - w[0]).abs()).sum(),
-        rises: v.windows(2).filter(|w| w[0] <= 0.0 && w[1] > 0.0).count(),
-    }
-}
 
 /// A run's own mods (`+ NAME`) and settings (`NAME=VALUE`).
 fn own_parts(patch: &Patch, own_mods: usize, own_sets: &[String]) -> Vec<String> {
@@ -114,15 +97,13 @@ pub fn compare(a: &CompareArgs) -> anyhow::Result<u8> {
     outln!("{:<w$} {:<12} {:>12} {:>12} {:>12} {:>7}  overloads", "run", "pen", "max |x|", "RMS", "travel", "rises");
     for (name, _, run) in &runs {
         for pen in &pens {
-            let Some(i) = run.recording.pen(pen) else {
+            let Some(s) = PenStats::of(run, pen) else {
                 anyhow::bail!("run `{name}` has no pen `{pen}`");
             };
-            let s = stats(&run.recording.physical(i));
-            let unit = &run.recording.pens[i].unit;
             outln!(
                 "{name:<w$} {:<12} {:>12} {:>12} {:>12} {:>7}  {}",
-                format!("{pen} [{unit}]"),
-                format!("{:.4}", s.peak),
+                format!("{pen} [{}]", s.unit),
+                format!("{:.4}", s.max_abs),
                 format!("{:.4}", s.rms),
                 format!("{:.2}", s.travel),
                 s.rises,
@@ -173,21 +154,17 @@ pub fn compare(a: &CompareArgs) -> anyhow::Result<u8> {
     }
     if let Some(path) = &a.csv {
         write_atomic(path, |w| {
-            writeln!(w, "run,pen,unit,max_abs,rms,travel,rises,overloads")?;
+            csv::row(w, ["run", "pen", "unit", "max_abs", "rms", "travel", "rises", "overloads"])?;
             for (name, _, run) in &runs {
                 for pen in &pens {
-                    let i = run.recording.pen(pen).expect("checked above");
-                    let s = stats(&run.recording.physical(i));
-                    let unit = &run.recording.pens[i].unit;
-                    writeln!(
+                    let s = PenStats::of(run, pen).expect("checked above");
+                    let numbers = [s.max_abs, s.rms, s.travel].map(|v| v.to_string());
+                    let counts = [s.rises, run.overloads.len()].map(|n| n.to_string());
+                    csv::row(
                         w,
-                        "{},{pen},{unit},{},{},{},{},{}",
-                        csv_field(name),
-                        s.peak,
-                        s.rms,
-                        s.travel,
-                        s.rises,
-                        run.overloads.len()
+                        [name.as_str(), pen, &s.unit]
+                            .into_iter()
+                            .chain(numbers.iter().chain(&counts).map(String::as_str)),
                     )?;
                 }
             }
@@ -196,15 +173,6 @@ pub fn compare(a: &CompareArgs) -> anyhow::Result<u8> {
         outln!("wrote {}", path.display());
     }
     Ok(u8::from(diverged))
-}
-
-/// A CSV field, quoted when it holds a comma or a quote (a command setting does).
-fn csv_field(s: &str) -> String {
-    if s.contains([',', '"', '\n']) {
-        format!("\"{}\"", s.replace('"', "\"\""))
-    } else {
-        s.to_string()
-    }
 }
 
 /// A chart title from the patches' titles: `A vs B vs C`, shortened to their common start

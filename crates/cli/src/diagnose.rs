@@ -8,20 +8,12 @@ use indicatif::{ProgressBar, ProgressStyle};
 use patchboard_diagnose::fit::mean;
 use patchboard_diagnose::reported::Reported;
 use patchboard_diagnose::{
-    charts, report, Catalogue, Drift, Manifest, Nuisances, Offsets, Options, RecordingSet, Strategy,
+    report, report_files, Catalogue, Drift, Manifest, Nuisances, Offsets, Options, RecordingSet, Strategy,
 };
 use patchboard_diagnose::{SynthError, SynthOptions};
 use patchboard_engine::{BuildOptions, Machine};
 use std::collections::BTreeMap;
 use std::path::Path;
-
-/// The files a diagnosis report holds: only a directory of these is replaced.
-fn report_file(name: &str) -> bool {
-    matches!(
-        name,
-        "report.json" | "report.md" | "extended.yaml" | "extended-settings.yaml" | "ranking.png" | "experiment.png"
-    ) || (name.starts_with("run-") && name.ends_with(".png"))
-}
 
 /// The files a recording set holds.
 fn set_file(name: &str) -> bool {
@@ -57,7 +49,7 @@ pub fn diagnose(a: &DiagnoseArgs) -> anyhow::Result<u8> {
     let patch = load_patch(&a.over.on(&patch_path))?;
     let catalogue_dir =
         a.catalogue.clone().unwrap_or_else(|| patch_path.parent().unwrap_or(Path::new(".")).join("hypotheses"));
-    outdir::check(&a.out, &report_file, "a diagnosis report").map_err(bad_message)?;
+    outdir::check(&a.out, &report_files::owns, "a diagnosis report").map_err(bad_message)?;
     let machine = Machine::build(&patch, &BuildOptions { pots: pot_mode(a.over.pots), ..BuildOptions::default() })
         .map_err(bad)?;
     problems.extend(set.problems(&machine, patch.run.dt.unwrap_or(5e-4)));
@@ -120,7 +112,6 @@ pub fn diagnose(a: &DiagnoseArgs) -> anyhow::Result<u8> {
 
     let reported = Reported::of(&patch, &machine, &set, &d)?;
 
-    let json = report::json(&d, &reported.symptoms, &reported.sentences, &patch);
     let sources = patchboard_diagnose::extended::Sources {
         title: patch.title.clone().unwrap_or_else(|| patch.name.clone()),
         patch: patch_path.clone(),
@@ -133,46 +124,8 @@ pub fn diagnose(a: &DiagnoseArgs) -> anyhow::Result<u8> {
             .map(|(k, v)| (k.trim().into(), v.trim().into()))
             .collect(),
     };
-    let (extended, settings) = patchboard_diagnose::extended::extended(&d, &sources, &patch, &a.out);
-    let mut files: Vec<(String, Vec<u8>)> = vec![
-        ("report.json".into(), (serde_json::to_string_pretty(&json)? + "\n").into_bytes()),
-        ("report.md".into(), report::markdown_left(&d, &set, &reported.sentences, &reported.left, &patch).into_bytes()),
-        ("extended.yaml".into(), extended.into_bytes()),
-    ];
-    if let Some(s) = settings {
-        files.push(("extended-settings.yaml".into(), s.into_bytes()));
-    }
-    files.extend(charts::charts(&set, &reported.base, &reported.extended, &d, &reported.scales, &reported.units)?);
-    outdir::write(&a.out, &files)?;
-
-    outln!("symptoms:");
-    for s in &reported.sentences {
-        outln!("  {s}");
-    }
-    outln!("ranking (each hypothesis alone; ΔBIC against the patch as it is, held-out error):");
-    outln!(
-        "  {:<24} {:>10} {:>9}   fitted",
-        "patch as it is",
-        "0.0",
-        format!("{:.2} %", 100.0 * mean(&d.baseline_holdout))
-    );
-    for r in &d.ranking {
-        let params: Vec<String> = r
-            .hypothesis
-            .params
-            .iter()
-            .zip(&r.fit.values)
-            .map(|(p, v)| format!("{} = {}", p.symbol, report::sig(*v)))
-            .collect();
-        outln!(
-            "  {:<24} {:>10.1} {:>9}   {}",
-            r.hypothesis.id,
-            r.delta_bic,
-            format!("{:.2} %", 100.0 * r.holdout),
-            params.join(", ")
-        );
-    }
-    outln!("verdict: {}", report::verdict_text(&d, &patch));
+    outdir::write(&a.out, &report_files::files(&d, &set, &patch, &reported, &sources, &a.out)?)?;
+    out!("{}", report_files::summary(&d, &reported, &patch));
     outln!(
         "diagnosed {} runs in {elapsed:.1} s ({:.0} simulations of the set); wrote {}/report.json, report.md, extended.yaml and charts",
         set.runs.len(),

@@ -4,7 +4,8 @@
 //! (`Machine::set_many`: no text, no parse, the native code reused), so a member costs its run
 //! alone. Several `--vary` make a grid, the first outermost. Every member's setting is tried
 //! before any run, so a value a pot cannot take costs no run. The summary and the settling
-//! time are defined in [`summarise`] and [`settling`].
+//! time are defined in `patchboard_engine::stats`, the family of settings in
+//! `patchboard_engine::family`.
 
 use crate::args::SweepArgs;
 use crate::charts;
@@ -12,7 +13,9 @@ use crate::output::write_atomic;
 use crate::setup::{build_machine, describe, load_with_dials, outputs, run_config};
 use crate::Exit;
 use anyhow::Context;
-use patchboard_engine::recorder::sample_time;
+use patchboard_engine::csv;
+use patchboard_engine::family::{file_stem, grid, label, parse_vary, Vary, MAX_MEMBERS};
+use patchboard_engine::stats::{summarise, PenStats, BAND, TAIL};
 use patchboard_engine::{shortest, Machine, Run};
 use patchboard_patch::hint::unknown_name_help;
 use patchboard_patch::InputValue;
@@ -20,174 +23,13 @@ use patchboard_plot::{Chart, Lane, Trace};
 use rayon::prelude::*;
 use serde_json::{json, Value};
 
-/// The settling band: ±2 % of the pen's full scale around its final value.
-pub const BAND: f64 = 0.02;
-/// A pen that enters its band only in the last tenth of the run is not counted as settled.
-pub const TAIL: f64 = 0.1;
-/// More members than this is taken for a mistake in the ranges.
-const MAX_MEMBERS: usize = 10_000;
-
-/// One `--vary`: a name and the values it takes.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Vary {
-    pub name: String,
-    pub values: Vec<f64>,
-}
-
-/// Reads `NAME=LO:HI:N` (N values evenly from LO to HI) or `NAME=V1,V2,…`.
-pub fn parse_vary(spec: &str) -> Result<Vary, String> {
-    let form = "write it as NAME=LO:HI:N (N values from LO to HI) or NAME=V1,V2,…";
-    let Some((name, values)) = spec.split_once('=').map(|(n, v)| (n.trim(), v.trim())) else {
-        return Err(format!("`{spec}`: {form}"));
-    };
-    if name.is_empty() {
-        return Err(format!("`{spec}` names nothing: {form}"));
-    }
-    let number = |s: &str| {
-        s.trim().parse::<f64>().ok().filter(|v| v.is_finite()).ok_or_else(|| format!("`{}` is not a number", s.trim()))
-    };
-    let values = if values.contains(':') {
-        let parts: Vec<&str> = values.split(':').collect();
-        let [lo, hi, n] = parts[..] else {
-            return Err(format!("`{values}` has {} parts: a range is LO:HI:N, e.g. {name}=0:0.12:7", parts.len()));
-        };
-        let (lo, hi) = (number(lo)?, number(hi)?);
-        let n: usize =
-            n.trim().parse().ok().filter(|&n| n >= 2).ok_or_else(|| {
-                format!("N = `{}` must be a whole number of at least 2 (the ends are members)", n.trim())
-            })?;
-        if lo >= hi {
-            return Err(format!("LO = {lo} must be below HI = {hi}"));
-        }
-        if n > MAX_MEMBERS {
-            return Err(format!("N = {n} is more than {MAX_MEMBERS} members"));
-        }
-        // Each value read back from 12 significant digits, so 0.03 is 0.03 and not 0.030000000000000002.
-        (0..n)
-            .map(|i| if i + 1 == n { hi } else { snap(lo + (hi - lo) * i as f64 / (n - 1) as f64) })
-            .collect::<Vec<f64>>()
-    } else {
-        let v =
-            values.split(',').map(number).collect::<Result<Vec<f64>, String>>().map_err(|e| format!("{e}: {form}"))?;
-        if v.len() < 2 {
-            return Err(format!(
-                "`{values}` is one value: a sweep needs two or more (for one, use --set {name}={values})"
-            ));
-        }
-        for (i, x) in v.iter().enumerate() {
-            if v[..i].contains(x) {
-                return Err(format!("{} is given twice", shortest(*x)));
-            }
-        }
-        v
-    };
-    Ok(Vary { name: name.to_string(), values })
-}
-
-fn snap(v: f64) -> f64 {
-    format!("{v:.11e}").parse().unwrap_or(v)
-}
-
-/// Every combination of the values, the first `Vary` outermost.
-pub fn grid(varies: &[Vary]) -> Vec<Vec<f64>> {
-    varies.iter().fold(vec![Vec::new()], |acc, v| {
-        acc.iter()
-            .flat_map(|head| {
-                v.values.iter().map(move |x| {
-                    let mut m = head.clone();
-                    m.push(*x);
-                    m
-                })
-            })
-            .collect()
-    })
-}
-
-/// `a33=0.04` or `a33=0.04 zeta=0.2`: the member's legend and table label.
-pub fn label(varies: &[Vary], values: &[f64]) -> String {
-    varies.iter().zip(values).map(|(v, x)| format!("{}={}", v.name, shortest(*x))).collect::<Vec<_>>().join(" ")
-}
-
-/// A file name from a member's values, in safe characters only: `a33_0.04__zeta_0.2`.
-pub fn file_stem(varies: &[Vary], values: &[f64]) -> String {
-    let safe = |s: &str| -> String {
-        s.chars().map(|c| if c.is_ascii_alphanumeric() || matches!(c, '.' | '-' | '+') { c } else { '_' }).collect()
-    };
-    varies
-        .iter()
-        .zip(values)
-        .map(|(v, x)| format!("{}_{}", safe(&v.name), safe(&shortest(*x))))
-        .collect::<Vec<_>>()
-        .join("__")
-}
-
-/// The first sample time after which `x` stays within ±`band` of its last value; `None` when
-/// that time falls in the last tenth of the run (the band held too briefly to tell a settled
-/// pen from a moving one) or the last value is not finite.
-pub fn settling(t: &[f64], x: &[f64], band: f64) -> Option<f64> {
-    let (&last, &t_end) = (x.last()?, t.last()?);
-    if !last.is_finite() {
-        return None;
-    }
-    let start = match x.iter().rposition(|v| v.is_nan() || (v - last).abs() > band) {
-        None => t[0],
-        Some(k) => t[k + 1],
-    };
-    (start <= t_end - TAIL * (t_end - t[0])).then_some(start)
-}
-
-/// What the summary says of one pen in one member, in the pen's physical units.
-#[derive(Debug, Clone, PartialEq)]
-pub struct PenSummary {
-    pub pen: String,
-    pub unit: String,
-    /// The sample of largest magnitude, with its sign, and when.
-    pub peak: f64,
-    pub peak_at: f64,
-    pub last: f64,
-    /// When the pen's amplifier first overloaded.
-    pub overload: Option<f64>,
-    pub settling: Option<f64>,
-}
-
-/// Each pen of `pens` in `run`: peak, final, first overload and settling time (within ±2 % of
-/// the pen's full scale of its final value; none for a run that halted).
-pub fn summarise(run: &Run, pens: &[String]) -> Vec<PenSummary> {
-    let rec = &run.recording;
-    pens.iter()
-        .filter_map(|id| {
-            let i = rec.pen(id)?;
-            let p = &rec.pens[i];
-            let x = rec.physical(i);
-            let (k, peak) = x.iter().enumerate().fold((0, 0.0f64), |(k, m), (j, &v)| {
-                if v.abs() > m.abs() || v.is_nan() && !m.is_nan() {
-                    (j, v)
-                } else {
-                    (k, m)
-                }
-            });
-            // Sample instants as the CSV writes them: 10.79, not 10.790000000000001.
-            let on_grid = |t: f64| sample_time(t, rec.sample).parse().unwrap_or(t);
-            Some(PenSummary {
-                pen: id.clone(),
-                unit: p.unit.clone(),
-                peak,
-                peak_at: rec.t.get(k).copied().map_or(0.0, on_grid),
-                last: x.last().copied().unwrap_or(f64::NAN),
-                overload: run.overloads.iter().find(|o| o.component == p.signal).map(|o| o.first),
-                settling: if run.halted { None } else { settling(&rec.t, &x, BAND * p.full_scale.abs()).map(on_grid) },
-            })
-        })
-        .collect()
-}
-
 /// One member run: its values, label, file and summary.
 struct Member {
     values: Vec<f64>,
     label: String,
     stem: String,
     run: Run,
-    pens: Vec<PenSummary>,
+    pens: Vec<PenStats>,
 }
 
 pub fn sweep(a: &SweepArgs) -> anyhow::Result<u8> {
@@ -448,29 +290,22 @@ fn table(members: &[Member]) -> String {
 
 fn summary_csv(names: &[&str], members: &[Member]) -> String {
     let f = |v: Option<f64>| v.map(shortest).unwrap_or_default();
-    let mut s = format!(
-        "member,{},pen,unit,peak,peak_at,final,overload_at,settling_time,overloaded_amplifiers\n",
-        names.join(",")
-    );
+    let mut out = Vec::new();
+    let head = ["peak", "peak_at", "final", "overload_at", "settling_time", "overloaded_amplifiers"];
+    let columns = std::iter::once("member").chain(names.iter().copied()).chain(["pen", "unit"]).chain(head);
+    csv::row(&mut out, columns).expect("writing to memory");
     for m in members {
-        let values: Vec<String> = m.values.iter().map(|v| shortest(*v)).collect();
         for p in &m.pens {
-            s.push_str(&format!(
-                "{},{},{},{},{},{},{},{},{},{}\n",
-                m.stem,
-                values.join(","),
-                p.pen,
-                p.unit,
-                shortest(p.peak),
-                shortest(p.peak_at),
-                shortest(p.last),
-                f(p.overload),
-                f(p.settling),
-                m.run.overloads.len()
-            ));
+            let numbers = [shortest(p.peak), shortest(p.peak_at), shortest(p.last), f(p.overload), f(p.settling)];
+            let fields = std::iter::once(m.stem.clone())
+                .chain(m.values.iter().map(|v| shortest(*v)))
+                .chain([p.pen.clone(), p.unit.clone()])
+                .chain(numbers)
+                .chain([m.run.overloads.len().to_string()]);
+            csv::row(&mut out, fields).expect("writing to memory");
         }
     }
-    s
+    String::from_utf8(out).expect("CSV of UTF-8 text")
 }
 
 fn summary_json(title: &str, varies: &[Vary], members: &[Member]) -> Value {

@@ -40,6 +40,7 @@ pub mod optimise;
 pub mod reading;
 pub mod recordings;
 pub mod report;
+pub mod report_files;
 pub mod reported;
 mod rivals;
 pub mod screen;

@@ -27,7 +27,9 @@ pub mod board;
 pub mod build;
 pub mod components;
 pub mod config;
+pub mod csv;
 mod dopri;
+pub mod family;
 pub mod jit;
 pub mod machine;
 pub mod overload;
@@ -41,6 +43,7 @@ pub mod settings;
 pub mod signal;
 mod sim;
 mod solver;
+pub mod stats;
 mod tape;
 
 pub use build::{Input, PotMode};

@@ -90,18 +90,11 @@ impl Recording {
     /// CSV: `t` then one column per pen in physical units, named by the pen id; every number in
     /// its shortest exact form.
     pub fn write_csv(&self, mut w: impl Write) -> io::Result<()> {
-        write!(w, "t")?;
-        for p in &self.pens {
-            write!(w, ",{}", p.id)?;
-        }
-        writeln!(w)?;
+        crate::csv::row(&mut w, std::iter::once("t").chain(self.pens.iter().map(|p| p.id.as_str())))?;
         let cols: Vec<Vec<f64>> = (0..self.pens.len()).map(|i| self.physical(i)).collect();
         for (k, t) in self.t.iter().enumerate() {
-            write!(w, "{}", sample_time(*t, self.sample))?;
-            for c in &cols {
-                write!(w, ",{}", shortest(c[k]))?;
-            }
-            writeln!(w)?;
+            let numbers = cols.iter().map(|c| shortest(c[k]));
+            crate::csv::row(&mut w, std::iter::once(sample_time(*t, self.sample)).chain(numbers))?;
         }
         Ok(())
     }

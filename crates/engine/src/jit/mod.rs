@@ -8,10 +8,11 @@
 //! host, or the build asks for it, the interpreter runs instead, with the same results.
 //!
 //! The code mirrors the interpreter operation for operation, in the same order, so the two
-//! agree to the bit (the tests hold them to it). It inlines the common blocks and calls back
-//! into the interpreter's own evaluation for the rest (long commands, dividers, tables,
-//! log/exp/tanh, the S-surface, delays, backlashes, noise, min/max selectors). It reads every number from the program's laid-out array (`layout.rs`), so a
-//! live setting reuses the code.
+//! agree to the bit (the tests hold them to it). Each kind's file says whether native code
+//! computes it inline and writes that code (`Component::inline`, `emit`); for the rest (long
+//! commands, dividers, tables, log/exp/tanh, the S-surface, delays, backlashes, noise, min/max
+//! selectors) it calls back into the interpreter's evaluation. It reads every number from the
+//! program's laid-out array (`layout.rs`), so a live setting reuses the code.
 
 mod body;
 mod compile;
@@ -294,7 +295,7 @@ extern "C" {
     pub(crate) fn sincos(x: f64, sin: *mut f64, cos: *mut f64);
 }
 
-/// Where `sincos` is not available no pair is fused (`layout::fused_trig`), so this is never
+/// Where `sincos` is not available no pair is fused (`components::sincos::pairs`), so this is never
 /// called.
 #[cfg(not(all(target_os = "linux", target_env = "gnu")))]
 pub(crate) unsafe extern "C" fn sincos(_: f64, _: *mut f64, _: *mut f64) {
