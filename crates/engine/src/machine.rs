@@ -81,73 +81,11 @@ impl Machine {
     /// Validates and compiles; every mistake comes back at once.
     pub fn build(patch: &Patch, options: &BuildOptions) -> Result<Machine, Diagnostics> {
         let mut diags = Diagnostics::default();
-        let mut built: Vec<Option<Built>> = Vec::with_capacity(patch.components.len());
-        let mut deps = Vec::with_capacity(patch.components.len());
-        for component in &patch.components {
-            let Some(kind) = KINDS.iter().find(|k| k.name == component.kind) else {
-                let names = KINDS.iter().map(|k| k.name);
-                let help = match closest(&component.kind, names.clone()) {
-                    Some(s) => format!("did you mean `{s}`?"),
-                    None => format!("the kinds are: {}", names.collect::<Vec<_>>().join(", ")),
-                };
-                diags.push(
-                    Diagnostic::new(component.location.clone(), format!("unknown component kind `{}`", component.kind))
-                        .component(&component.id)
-                        .help(help),
-                );
-                built.push(None);
-                deps.push(Vec::new());
-                continue;
-            };
-            let mut ctx = Ctx::new(patch.scope(), component, options.pots, &mut diags);
-            let block = (kind.build)(&mut ctx);
-            built.push(block.map(|b| (b, std::mem::take(&mut ctx.wires))));
-            let mut used = ctx.used;
-            used.sort_unstable();
-            used.dedup();
-            deps.push(used);
-        }
-
+        let (built, deps) = build_blocks(patch, options, &mut diags);
         let index: HashMap<String, u32> =
             patch.components.iter().enumerate().map(|(i, c)| (c.id.clone(), i as u32)).collect();
-        let ids = || patch.components.iter().map(|c| c.id.as_str());
-        for (c, block) in patch.components.iter().zip(&built) {
-            for input in block.iter().flat_map(|(_, wires)| wires) {
-                if !index.contains_key(input.source.as_str()) {
-                    let mut d = Diagnostic::new(
-                        input.location.clone(),
-                        format!("input `{}` names no component of the patch", input.source),
-                    )
-                    .component(&c.id);
-                    // A suggestion searches every id: only for the diagnostics that are printed,
-                    // so that thousands of bad inputs cost no quadratic search.
-                    if diags.len() < patchboard_patch::diag::PRINT_LIMIT {
-                        if let Some(s) = closest(&input.source, ids()) {
-                            d = d.help(format!("did you mean `{s}`?"));
-                        }
-                    }
-                    diags.push(d);
-                }
-            }
-        }
-        let mut pens = Vec::new();
-        for pen in &patch.pens {
-            match index.get(pen.signal.as_str()) {
-                Some(&i) => pens.push((pen.clone(), i)),
-                None => {
-                    let mut d = Diagnostic::new(
-                        pen.location.clone(),
-                        format!("pen `{}` records `{}`, which is no component of the patch", pen.id, pen.signal),
-                    );
-                    if diags.len() < patchboard_patch::diag::PRINT_LIMIT {
-                        if let Some(s) = closest(&pen.signal, ids()) {
-                            d = d.help(format!("did you mean `{s}`?"));
-                        }
-                    }
-                    diags.push(d);
-                }
-            }
-        }
+        check_wires(patch, &built, &index, &mut diags);
+        let pens = find_pens(patch, &index, &mut diags);
         if !diags.is_empty() {
             return Err(diags.into_result(()).unwrap_err());
         }
@@ -261,6 +199,89 @@ impl Machine {
     pub(crate) fn kind(&self, signal: u32) -> &str {
         &self.plan.patch.components[signal as usize].kind
     }
+}
+
+/// Every component built by its kind (none where it could not be, with the diagnostics), and
+/// per component the run inputs and parameters its numbers were read from.
+fn build_blocks(
+    patch: &Patch,
+    options: &BuildOptions,
+    diags: &mut Diagnostics,
+) -> (Vec<Option<Built>>, Vec<Vec<String>>) {
+    let mut built: Vec<Option<Built>> = Vec::with_capacity(patch.components.len());
+    let mut deps = Vec::with_capacity(patch.components.len());
+    for component in &patch.components {
+        let Some(kind) = components::kind(&component.kind) else {
+            let names = KINDS.iter().map(|k| k.name);
+            let help = match closest(&component.kind, names.clone()) {
+                Some(s) => format!("did you mean `{s}`?"),
+                None => format!("the kinds are: {}", names.collect::<Vec<_>>().join(", ")),
+            };
+            diags.push(
+                Diagnostic::new(component.location.clone(), format!("unknown component kind `{}`", component.kind))
+                    .component(&component.id)
+                    .help(help),
+            );
+            built.push(None);
+            deps.push(Vec::new());
+            continue;
+        };
+        let mut ctx = Ctx::new(patch.scope(), component, options.pots, diags);
+        let block = (kind.build)(&mut ctx);
+        built.push(block.map(|b| (b, std::mem::take(&mut ctx.wires))));
+        let mut used = ctx.used;
+        used.sort_unstable();
+        used.dedup();
+        deps.push(used);
+    }
+    (built, deps)
+}
+
+/// A diagnostic for every wire that names no component. A suggestion searches every id: only
+/// for the diagnostics that are printed, so that thousands of bad inputs cost no quadratic
+/// search.
+fn check_wires(patch: &Patch, built: &[Option<Built>], index: &HashMap<String, u32>, diags: &mut Diagnostics) {
+    let ids = || patch.components.iter().map(|c| c.id.as_str());
+    for (c, block) in patch.components.iter().zip(built) {
+        for input in block.iter().flat_map(|(_, wires)| wires) {
+            if !index.contains_key(input.source.as_str()) {
+                let mut d = Diagnostic::new(
+                    input.location.clone(),
+                    format!("input `{}` names no component of the patch", input.source),
+                )
+                .component(&c.id);
+                if diags.len() < patchboard_patch::diag::PRINT_LIMIT {
+                    if let Some(s) = closest(&input.source, ids()) {
+                        d = d.help(format!("did you mean `{s}`?"));
+                    }
+                }
+                diags.push(d);
+            }
+        }
+    }
+}
+
+/// Each pen with the signal it records; a diagnostic for a pen on no component.
+fn find_pens(patch: &Patch, index: &HashMap<String, u32>, diags: &mut Diagnostics) -> Vec<(Pen, u32)> {
+    let mut pens = Vec::new();
+    for pen in &patch.pens {
+        match index.get(pen.signal.as_str()) {
+            Some(&i) => pens.push((pen.clone(), i)),
+            None => {
+                let mut d = Diagnostic::new(
+                    pen.location.clone(),
+                    format!("pen `{}` records `{}`, which is no component of the patch", pen.id, pen.signal),
+                );
+                if diags.len() < patchboard_patch::diag::PRINT_LIMIT {
+                    if let Some(s) = closest(&pen.signal, patch.components.iter().map(|c| c.id.as_str())) {
+                        d = d.help(format!("did you mean `{s}`?"));
+                    }
+                }
+                diags.push(d);
+            }
+        }
+    }
+    pens
 }
 
 /// The block with each of its wires (numbered as its builder read them) resolved to the

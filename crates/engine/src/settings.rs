@@ -21,7 +21,6 @@
 //! ```
 
 use crate::build::Ctx;
-use crate::components::KINDS;
 use crate::machine::{link_feedback_pots, lower, Machine};
 use patchboard_patch::hint::unknown_name_help;
 use patchboard_patch::{Diagnostic, Diagnostics, InputValue, Location, RunInput, Scope};
@@ -106,7 +105,7 @@ impl Machine {
             if !affected {
                 continue;
             }
-            let kind = KINDS.iter().find(|k| k.name == component.kind).expect("built once already");
+            let kind = crate::components::kind(&component.kind).expect("built once already");
             let mut ctx = Ctx::new(scope, component, plan.options.pots, &mut diags);
             ctx.dial = dials.get(&(i as u32)).copied();
             if let Some(b) = (kind.build)(&mut ctx) {

@@ -43,34 +43,8 @@ pub(crate) fn compile(
     if cfg!(not(target_pointer_width = "64")) {
         return Err("native code is made only on 64-bit hosts".into());
     }
-    let mut flags = settings::builder();
-    flags.set("opt_level", "speed").map_err(|e| format!("the code generator refused a setting: {e}"))?;
-    let isa = cranelift_native::builder()
-        .map_err(|e| format!("this host has no code generator: {e}"))?
-        .finish(settings::Flags::new(flags))
-        .map_err(|e| format!("the code generator could not be set up: {e}"))?;
-    let mut jb = JITBuilder::with_isa(isa, default_libcall_names());
-    jb.symbol("pb_call_op", super::call_op as *const u8);
-    jb.symbol("pb_sin", super::sin as *const u8);
-    jb.symbol("pb_cos", super::cos as *const u8);
-    jb.symbol("pb_sincos", super::sincos as *const u8);
-    let mut module = JITModule::new(jb);
+    let (mut module, imports) = module()?;
     let ptr = module.target_config().pointer_type();
-
-    let mut unary = module.make_signature();
-    unary.params.push(AbiParam::new(F64));
-    unary.returns.push(AbiParam::new(F64));
-    let mut callback = module.make_signature();
-    callback.params.extend([AbiParam::new(ptr), AbiParam::new(I32)]);
-    callback.returns.push(AbiParam::new(F64));
-    let mut both = module.make_signature();
-    both.params.extend([AbiParam::new(F64), AbiParam::new(ptr), AbiParam::new(ptr)]);
-    let imports = [
-        module.declare_function("pb_sin", Linkage::Import, &unary).map_err(failed)?,
-        module.declare_function("pb_cos", Linkage::Import, &unary).map_err(failed)?,
-        module.declare_function("pb_call_op", Linkage::Import, &callback).map_err(failed)?,
-        module.declare_function("pb_sincos", Linkage::Import, &both).map_err(failed)?,
-    ];
     let fused = crate::components::sincos::pairs(&p.ops);
     // Which signals a called-back block reads: even the rates-only evaluation stores those.
     let mut read_back = vec![false; p.signals];
@@ -111,48 +85,8 @@ pub(crate) fn compile(
             let field = |e: &mut Emitter, ty, off: usize| e.b.ins().load(ty, mf, frame, off as i32);
             let x = field(&mut e, ptr, offset_of!(Frame, x));
             let dx = field(&mut e, ptr, offset_of!(Frame, dx));
-            let expected = match what {
-                What::Eval | What::Rates => {
-                    let xs = e.states(p, x);
-                    let free = e.free(p);
-                    e.signals(p, &xs, if what == What::Eval { &all } else { &read_back }, None);
-                    let rates = e.rates(p, &free);
-                    e.store_pairs(&rates, dx);
-                    e.b.ins().return_(&[]);
-                    eval_count
-                }
-                What::Live => {
-                    e.next = eval_count as i32;
-                    let xs = e.states(p, x);
-                    let differs = e.live(p, &xs);
-                    e.b.ins().return_(&[differs]);
-                    range_at
-                }
-                What::Within => {
-                    e.next = range_at as i32;
-                    let ok = e.within(p);
-                    e.b.ins().return_(&[ok]);
-                    numbers.len()
-                }
-                What::Step => {
-                    step(&mut e, p, frame, ptr, x, dx, &read_back);
-                    e.b.ins().return_(&[]);
-                    eval_count
-                }
-                What::End => {
-                    let xs = e.states(p, x);
-                    let free = e.free(p);
-                    e.signals(p, &xs, &all, None);
-                    let rates = e.rates(p, &free);
-                    e.store_pairs(&rates, dx);
-                    let differs = e.live(p, &xs);
-                    let ok = e.within(p);
-                    let ok2 = e.b.ins().ishl_imm_u(ok, 1);
-                    let bits = e.b.ins().bor(differs, ok2);
-                    e.b.ins().return_(&[bits]);
-                    numbers.len()
-                }
-            };
+            let counts = Counts { eval: eval_count, ranges: range_at, all: numbers.len() };
+            let expected = body(&mut e, what, p, frame, [x, dx], &counts, [&all, &read_back]);
             let used = e.next as usize;
             b.finalize(module.target_config());
             if used != expected {
@@ -192,6 +126,104 @@ pub(crate) fn compile(
         }
     };
     Ok(Code { module: Some(module), ..code })
+}
+
+/// A module for the host, with the four functions native code calls imported: `sin`, `cos`,
+/// the call back for an op, `sincos`.
+fn module() -> Result<(JITModule, [FuncId; 4]), String> {
+    let mut flags = settings::builder();
+    flags.set("opt_level", "speed").map_err(|e| format!("the code generator refused a setting: {e}"))?;
+    let isa = cranelift_native::builder()
+        .map_err(|e| format!("this host has no code generator: {e}"))?
+        .finish(settings::Flags::new(flags))
+        .map_err(|e| format!("the code generator could not be set up: {e}"))?;
+    let mut jb = JITBuilder::with_isa(isa, default_libcall_names());
+    jb.symbol("pb_call_op", super::call_op as *const u8);
+    jb.symbol("pb_sin", super::sin as *const u8);
+    jb.symbol("pb_cos", super::cos as *const u8);
+    jb.symbol("pb_sincos", super::sincos as *const u8);
+    let mut module = JITModule::new(jb);
+    let ptr = module.target_config().pointer_type();
+
+    let mut unary = module.make_signature();
+    unary.params.push(AbiParam::new(F64));
+    unary.returns.push(AbiParam::new(F64));
+    let mut callback = module.make_signature();
+    callback.params.extend([AbiParam::new(ptr), AbiParam::new(I32)]);
+    callback.returns.push(AbiParam::new(F64));
+    let mut both = module.make_signature();
+    both.params.extend([AbiParam::new(F64), AbiParam::new(ptr), AbiParam::new(ptr)]);
+    let imports = [
+        module.declare_function("pb_sin", Linkage::Import, &unary).map_err(failed)?,
+        module.declare_function("pb_cos", Linkage::Import, &unary).map_err(failed)?,
+        module.declare_function("pb_call_op", Linkage::Import, &callback).map_err(failed)?,
+        module.declare_function("pb_sincos", Linkage::Import, &both).map_err(failed)?,
+    ];
+    Ok((module, imports))
+}
+
+/// Where each part of the laid-out numbers ends: the evaluation's, the mode decision's (where
+/// the ranges' start), all.
+struct Counts {
+    eval: usize,
+    ranges: usize,
+    all: usize,
+}
+
+/// The body of function `what`, from the frame's `x` and `dx` (`all`: every signal stored;
+/// `read_back`: those a called-back block reads); how many numbers it must have read.
+fn body(
+    e: &mut Emitter,
+    what: What,
+    p: &Program,
+    frame: Value,
+    [x, dx]: [Value; 2],
+    c: &Counts,
+    [all, read_back]: [&[bool]; 2],
+) -> usize {
+    let ptr = e.ptr;
+    match what {
+        What::Eval | What::Rates => {
+            let xs = e.states(p, x);
+            let free = e.free(p);
+            e.signals(p, &xs, if what == What::Eval { all } else { read_back }, None);
+            let rates = e.rates(p, &free);
+            e.store_pairs(&rates, dx);
+            e.b.ins().return_(&[]);
+            c.eval
+        }
+        What::Live => {
+            e.next = c.eval as i32;
+            let xs = e.states(p, x);
+            let differs = e.live(p, &xs);
+            e.b.ins().return_(&[differs]);
+            c.ranges
+        }
+        What::Within => {
+            e.next = c.ranges as i32;
+            let ok = e.within(p);
+            e.b.ins().return_(&[ok]);
+            c.all
+        }
+        What::Step => {
+            step(e, p, frame, ptr, x, dx, read_back);
+            e.b.ins().return_(&[]);
+            c.eval
+        }
+        What::End => {
+            let xs = e.states(p, x);
+            let free = e.free(p);
+            e.signals(p, &xs, all, None);
+            let rates = e.rates(p, &free);
+            e.store_pairs(&rates, dx);
+            let differs = e.live(p, &xs);
+            let ok = e.within(p);
+            let ok2 = e.b.ins().ishl_imm_u(ok, 1);
+            let bits = e.b.ins().bor(differs, ok2);
+            e.b.ins().return_(&[bits]);
+            c.all
+        }
+    }
 }
 
 fn failed(e: cranelift_module::ModuleError) -> String {
