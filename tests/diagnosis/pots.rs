@@ -49,7 +49,7 @@ fn the_exact_equations_read_with_the_dials_name_pot_10() {
     assert!(text.contains("pot10's dial (0.4060) disagrees with its own expression (0.4041)"), "{text}");
     // Pots that act alike are a tie, never "no two explanations tie".
     let set_dir = std::path::Path::new("pots-test");
-    let md = patchboard_diagnose::report::markdown(
+    let md = patchboard_diagnose::markdown::markdown(
         &d,
         &patchboard_diagnose::RecordingSet { dir: set_dir.into(), ..set },
         &[],

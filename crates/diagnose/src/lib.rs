@@ -33,6 +33,7 @@ pub mod extended;
 pub mod fit;
 pub mod judge;
 pub mod manifest;
+pub mod markdown;
 pub mod model;
 pub mod nuisance;
 pub mod numbers;

@@ -17,3 +17,17 @@ pub fn sig(v: f64) -> String {
         format!("{v:.decimals$}")
     }
 }
+
+/// A fraction as a percentage with two decimals: `1.25 %`.
+pub fn pct(v: f64) -> String {
+    format!("{:.2} %", 100.0 * v)
+}
+
+/// A parameter's unit after its value: nothing for a factor (unit "1").
+pub fn unit_suffix(unit: &str) -> String {
+    if unit.is_empty() || unit == "1" {
+        String::new()
+    } else {
+        format!(" {unit}")
+    }
+}

@@ -40,7 +40,7 @@ pub fn files(
     out: &Path,
 ) -> Result<Vec<(String, Vec<u8>)>, PlotError> {
     let (ext, settings) = extended(d, sources, patch, out);
-    let md = report::markdown_left(d, set, &reported.sentences, &reported.left, patch);
+    let md = crate::markdown::markdown_left(d, set, &reported.sentences, &reported.left, patch);
     let mut files: Vec<(String, Vec<u8>)> = vec![
         ("report.json".into(), json_text(d, reported, patch).into_bytes()),
         ("report.md".into(), md.into_bytes()),
