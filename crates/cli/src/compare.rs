@@ -8,6 +8,7 @@ use crate::output::{write_atomic, Outputs};
 use crate::setup::{build_machine, load_with_dials, run_config, run_machine};
 use patchboard_engine::csv;
 use patchboard_engine::stats::PenStats;
+use patchboard_engine::Run;
 use patchboard_patch::Patch;
 use patchboard_plot::{Chart, Lane, Trace};
 
@@ -88,15 +89,39 @@ pub fn compare(a: &CompareArgs) -> anyhow::Result<u8> {
         ));
         runs.push((name, legend, run));
     }
-    let w = runs.iter().map(|r| r.0.chars().count()).max().unwrap_or(0).max(28);
     let pens: Vec<String> = if a.pens.is_empty() {
         runs[0].2.recording.pens.iter().map(|p| p.id.clone()).collect()
     } else {
         a.pens.clone()
     };
+    table(&runs, &pens)?;
+    let diverged = say_diverged(&runs);
+    if let Some(path) = &a.plot {
+        let title = a
+            .title
+            .clone()
+            .unwrap_or_else(|| chart_title(&parts).unwrap_or_else(|| default_title(runs.iter().map(|r| r.1.as_str()))));
+        let chart = Chart { title, lanes: lanes(&runs, &pens) };
+        let (w, h) = charts::lanes_size(pens.len());
+        charts::write(path, |f| chart.render(f, w, h))?;
+        outln!("wrote {}", path.display());
+    }
+    if let Some(path) = &a.csv {
+        write_atomic(path, |w| write_csv(w, &runs, &pens))?;
+        outln!("wrote {}", path.display());
+    }
+    Ok(u8::from(diverged))
+}
+
+/// Each run: its name, its legend and the run.
+type Compared = (String, String, Run);
+
+/// The table of every run's pens: max |x|, RMS, travel, rises, overloads.
+fn table(runs: &[Compared], pens: &[String]) -> anyhow::Result<()> {
+    let w = runs.iter().map(|r| r.0.chars().count()).max().unwrap_or(0).max(28);
     outln!("{:<w$} {:<12} {:>12} {:>12} {:>12} {:>7}  overloads", "run", "pen", "max |x|", "RMS", "travel", "rises");
-    for (name, _, run) in &runs {
-        for pen in &pens {
+    for (name, _, run) in runs {
+        for pen in pens {
             let Some(s) = PenStats::of(run, pen) else {
                 anyhow::bail!("run `{name}` has no pen `{pen}`");
             };
@@ -114,8 +139,13 @@ pub fn compare(a: &CompareArgs) -> anyhow::Result<u8> {
     outln!(
         "max |x|, RMS over the run; travel = Σ|Δx| between samples; rises = upward crossings of 0 (e.g. gear starts)"
     );
+    Ok(())
+}
+
+/// Says which runs diverged, and where; whether any did.
+fn say_diverged(runs: &[Compared]) -> bool {
     let mut diverged = false;
-    for (name, _, run) in &runs {
+    for (name, _, run) in runs {
         if let Some(d) = &run.diverged {
             outln!(
                 "run `{name}` diverged at t = {:.4} s: {} reached {:e} machine units; its figures end there",
@@ -126,53 +156,42 @@ pub fn compare(a: &CompareArgs) -> anyhow::Result<u8> {
             diverged = true;
         }
     }
-    if let Some(path) = &a.plot {
-        let lanes = pens
-            .iter()
-            .map(|pen| {
-                let first = &runs[0].2.recording;
-                let p = &first.pens[first.pen(pen).expect("checked above")];
-                let traces = runs
-                    .iter()
-                    .enumerate()
-                    .map(|(k, (_, title, run))| {
-                        let i = run.recording.pen(pen).expect("checked above");
-                        Trace::new(title.clone(), run.recording.t.clone(), run.recording.physical(i)).ink(k)
-                    })
-                    .collect();
-                Lane::new(format!("{}  [{}]", p.label, p.unit), traces).marks(vec![0.0])
-            })
-            .collect();
-        let title = a
-            .title
-            .clone()
-            .unwrap_or_else(|| chart_title(&parts).unwrap_or_else(|| default_title(runs.iter().map(|r| r.1.as_str()))));
-        let chart = Chart { title, lanes };
-        let (w, h) = charts::lanes_size(pens.len());
-        charts::write(path, |f| chart.render(f, w, h))?;
-        outln!("wrote {}", path.display());
+    diverged
+}
+
+/// One lane per pen, each run a trace in its own ink (every pen checked in the table).
+fn lanes(runs: &[Compared], pens: &[String]) -> Vec<Lane> {
+    pens.iter()
+        .map(|pen| {
+            let first = &runs[0].2.recording;
+            let p = &first.pens[first.pen(pen).expect("checked above")];
+            let traces = runs
+                .iter()
+                .enumerate()
+                .map(|(k, (_, title, run))| {
+                    let i = run.recording.pen(pen).expect("checked above");
+                    Trace::new(title.clone(), run.recording.t.clone(), run.recording.physical(i)).ink(k)
+                })
+                .collect();
+            Lane::new(format!("{}  [{}]", p.label, p.unit), traces).marks(vec![0.0])
+        })
+        .collect()
+}
+
+/// The table as CSV.
+fn write_csv(w: &mut dyn std::io::Write, runs: &[Compared], pens: &[String]) -> std::io::Result<()> {
+    csv::row(w, ["run", "pen", "unit", "max_abs", "rms", "travel", "rises", "overloads"])?;
+    for (name, _, run) in runs {
+        for pen in pens {
+            let s = PenStats::of(run, pen).expect("checked above");
+            let numbers = [s.max_abs, s.rms, s.travel].map(|v| v.to_string());
+            let counts = [s.rises, run.overloads.len()].map(|n| n.to_string());
+            let text =
+                [name.as_str(), pen, &s.unit].into_iter().chain(numbers.iter().chain(&counts).map(String::as_str));
+            csv::row(w, text)?;
+        }
     }
-    if let Some(path) = &a.csv {
-        write_atomic(path, |w| {
-            csv::row(w, ["run", "pen", "unit", "max_abs", "rms", "travel", "rises", "overloads"])?;
-            for (name, _, run) in &runs {
-                for pen in &pens {
-                    let s = PenStats::of(run, pen).expect("checked above");
-                    let numbers = [s.max_abs, s.rms, s.travel].map(|v| v.to_string());
-                    let counts = [s.rises, run.overloads.len()].map(|n| n.to_string());
-                    csv::row(
-                        w,
-                        [name.as_str(), pen, &s.unit]
-                            .into_iter()
-                            .chain(numbers.iter().chain(&counts).map(String::as_str)),
-                    )?;
-                }
-            }
-            Ok(())
-        })?;
-        outln!("wrote {}", path.display());
-    }
-    Ok(u8::from(diverged))
+    Ok(())
 }
 
 /// A chart title from the patches' titles: `A vs B vs C`, shortened to their common start

@@ -57,57 +57,23 @@ pub fn diagnose(a: &DiagnoseArgs) -> anyhow::Result<u8> {
     set.validate(&a.validate).map_err(bad_message)?;
     let catalogue = Catalogue::load(&catalogue_dir).map_err(bad)?;
 
-    let bar = ProgressBar::new(1);
-    bar.set_style(
-        ProgressStyle::with_template("{spinner} fitting [{bar:30}] {pos}/{len} {msg} ({elapsed})")
-            .expect("a valid template")
-            .progress_chars("=> "),
-    );
-    // The bar draws only on a terminal; elsewhere (a log, a pipe) a line every 10 s says the
-    // work goes on, so a long diagnosis is never silent.
-    let terminal = std::io::IsTerminal::is_terminal(&std::io::stderr());
-    let started = std::time::Instant::now();
-    let last = std::sync::Mutex::new(started);
-    let progress = |done: usize, total: usize, what: &str| {
-        bar.set_length(total as u64);
-        bar.set_position(done as u64);
-        bar.set_message(what.to_string());
-        if !terminal {
-            let mut last = last.lock().unwrap_or_else(|p| p.into_inner());
-            if last.elapsed().as_secs_f64() >= 10.0 {
-                *last = std::time::Instant::now();
-                errln!("diagnose: {what} ({:.0} s)", started.elapsed().as_secs_f64());
-            }
-        }
-    };
-    let nuisances = Nuisances {
-        offsets: match a.offsets {
-            OffsetsArg::Common => Offsets::Common,
-            OffsetsArg::PerRun => Offsets::PerRun,
-            OffsetsArg::None => Offsets::None,
-            OffsetsArg::Auto => Offsets::Auto,
-        },
-        drift: match a.drift {
-            DriftArg::On => Drift::On,
-            DriftArg::Off => Drift::Off,
-            DriftArg::Auto => Drift::Auto,
-        },
-    };
+    let progress = Progress::new();
+    let report = |done: usize, total: usize, what: &str| progress.report(done, total, what);
     let opts = Options {
         catalogue,
         pots: pot_mode(a.over.pots),
-        nuisances,
+        nuisances: nuisances(a.offsets, a.drift),
         threshold: Options::THRESHOLD,
         ambiguity: Options::AMBIGUITY,
         minor: Options::MINOR,
         strategy: Strategy::default(),
         pots_fitted: a.pots_fitted,
-        progress: &progress,
+        progress: &report,
     };
     opts.check().map_err(|e| bad_message(format!("the diagnosis's options: {e}")))?;
     let started = std::time::Instant::now();
     let d = patchboard_diagnose::diagnose(&patch, &set, &opts).context("the diagnosis failed")?;
-    bar.finish_and_clear();
+    progress.bar.finish_and_clear();
     let elapsed = started.elapsed().as_secs_f64();
 
     let reported = Reported::of(&patch, &machine, &set, &d)?;
@@ -133,6 +99,59 @@ pub fn diagnose(a: &DiagnoseArgs) -> anyhow::Result<u8> {
         a.out.display()
     );
     Ok(0)
+}
+
+/// What `diagnose` shows of its work: a bar on a terminal; elsewhere (a log, a pipe) a line
+/// every 10 s, so a long diagnosis is never silent.
+struct Progress {
+    bar: ProgressBar,
+    terminal: bool,
+    started: std::time::Instant,
+    last: std::sync::Mutex<std::time::Instant>,
+}
+
+impl Progress {
+    fn new() -> Progress {
+        let bar = ProgressBar::new(1);
+        bar.set_style(
+            ProgressStyle::with_template("{spinner} fitting [{bar:30}] {pos}/{len} {msg} ({elapsed})")
+                .expect("a valid template")
+                .progress_chars("=> "),
+        );
+        let started = std::time::Instant::now();
+        let terminal = std::io::IsTerminal::is_terminal(&std::io::stderr());
+        Progress { bar, terminal, started, last: std::sync::Mutex::new(started) }
+    }
+
+    fn report(&self, done: usize, total: usize, what: &str) {
+        self.bar.set_length(total as u64);
+        self.bar.set_position(done as u64);
+        self.bar.set_message(what.to_string());
+        if !self.terminal {
+            let mut last = self.last.lock().unwrap_or_else(|p| p.into_inner());
+            if last.elapsed().as_secs_f64() >= 10.0 {
+                *last = std::time::Instant::now();
+                errln!("diagnose: {what} ({:.0} s)", self.started.elapsed().as_secs_f64());
+            }
+        }
+    }
+}
+
+/// The rig's nuisances as the options ask.
+fn nuisances(offsets: OffsetsArg, drift: DriftArg) -> Nuisances {
+    Nuisances {
+        offsets: match offsets {
+            OffsetsArg::Common => Offsets::Common,
+            OffsetsArg::PerRun => Offsets::PerRun,
+            OffsetsArg::None => Offsets::None,
+            OffsetsArg::Auto => Offsets::Auto,
+        },
+        drift: match drift {
+            DriftArg::On => Drift::On,
+            DriftArg::Off => Drift::Off,
+            DriftArg::Auto => Drift::Auto,
+        },
+    }
 }
 
 /// `PEN=V` pairs (repeatable options).

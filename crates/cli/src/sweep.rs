@@ -9,7 +9,7 @@
 
 use crate::args::SweepArgs;
 use crate::charts;
-use crate::output::write_atomic;
+use crate::output::{write_atomic, Outputs};
 use crate::setup::{build_machine, describe, load_with_dials, outputs, run_config};
 use crate::Exit;
 use anyhow::Context;
@@ -22,6 +22,7 @@ use patchboard_patch::InputValue;
 use patchboard_plot::{Chart, Lane, Trace};
 use rayon::prelude::*;
 use serde_json::{json, Value};
+use std::path::Path;
 
 /// One member run: its values, label, file and summary.
 struct Member {
@@ -52,36 +53,9 @@ pub fn sweep(a: &SweepArgs) -> anyhow::Result<u8> {
         errln!("error: the --vary grid has {} members, more than {MAX_MEMBERS}: use fewer values", members.len());
         return Err(Exit(2).into());
     }
-    // Every member set before any run: a value a name cannot take is an error now.
-    let mut machines = Vec::with_capacity(members.len());
-    let mut bad = false;
-    for values in &members {
-        let mut m = machine.clone();
-        let settings = varies.iter().zip(values).map(|(v, x)| (v.name.as_str(), InputValue::Number(*x)));
-        match m.set_many(settings) {
-            Ok(()) => machines.push(m),
-            Err(d) => {
-                errln!("error: --vary {}: {d}", label(&varies, values));
-                bad = true;
-            }
-        }
-    }
-    if bad {
-        return Err(Exit(2).into());
-    }
+    let machines = set_members(&machine, &varies, &members)?;
     if let Some(dir) = &a.out {
-        outs.dir(dir, "--out")?;
-        let mut stems = std::collections::HashSet::new();
-        for values in &members {
-            let stem = file_stem(&varies, values);
-            if !stems.insert(stem.clone()) {
-                errln!("error: --out: two members would both write {stem}.csv: give values that differ as file names");
-                return Err(Exit(2).into());
-            }
-        }
-        for name in stems.iter().map(|s| format!("{s}.csv")).chain(["summary.csv".into(), "summary.json".into()]) {
-            outs.file(&dir.join(name), "--out")?;
-        }
+        claim_out(&mut outs, dir, &varies, &members)?;
     }
     let started = std::time::Instant::now();
     // Each member's own program: a varied name may set a sample-hold's period.
@@ -116,16 +90,7 @@ pub fn sweep(a: &SweepArgs) -> anyhow::Result<u8> {
     );
     out!("{}", table(&members));
     if let Some(dir) = &a.out {
-        for m in &members {
-            let path = dir.join(format!("{}.csv", m.stem));
-            write_atomic(&path, |w| m.run.recording.write_csv(w))?;
-        }
-        let csv = dir.join("summary.csv");
-        write_atomic(&csv, |w| w.write_all(summary_csv(&names, &members).as_bytes()))?;
-        let json = dir.join("summary.json");
-        let value = summary_json(&describe(&patch), &varies, &members);
-        write_atomic(&json, |w| writeln!(w, "{}", serde_json::to_string_pretty(&value).expect("JSON")))?;
-        outln!("wrote {} member CSVs, {} and {}", members.len(), csv.display(), json.display());
+        write_out(dir, &names, &varies, &members, &describe(&patch))?;
     }
     if let Some(path) = &a.plot {
         let title = a.title.clone().unwrap_or_else(|| format!("{}: {} swept", describe(&patch), names.join(" × ")));
@@ -133,9 +98,69 @@ pub fn sweep(a: &SweepArgs) -> anyhow::Result<u8> {
         charts::write(path, |f| chart.render(f, w, h))?;
         outln!("wrote {}", path.display());
     }
+    Ok(exit_code(&members, a.run.halt_on_overload))
+}
+
+/// A clone of `machine` set to each member's values, every member set before any run: a value
+/// a name cannot take is an error now, each one reported.
+fn set_members(machine: &Machine, varies: &[Vary], members: &[Vec<f64>]) -> anyhow::Result<Vec<Machine>> {
+    let mut machines = Vec::with_capacity(members.len());
+    let mut bad = false;
+    for values in members {
+        let mut m = machine.clone();
+        let settings = varies.iter().zip(values).map(|(v, x)| (v.name.as_str(), InputValue::Number(*x)));
+        match m.set_many(settings) {
+            Ok(()) => machines.push(m),
+            Err(d) => {
+                errln!("error: --vary {}: {d}", label(varies, values));
+                bad = true;
+            }
+        }
+    }
+    if bad {
+        return Err(Exit(2).into());
+    }
+    Ok(machines)
+}
+
+/// The files `--out` will write, checked before the work: one CSV per member (no two of the
+/// same name) and the summaries.
+fn claim_out(outs: &mut Outputs, dir: &Path, varies: &[Vary], members: &[Vec<f64>]) -> anyhow::Result<()> {
+    outs.dir(dir, "--out")?;
+    let mut stems = std::collections::HashSet::new();
+    for values in members {
+        let stem = file_stem(varies, values);
+        if !stems.insert(stem.clone()) {
+            errln!("error: --out: two members would both write {stem}.csv: give values that differ as file names");
+            return Err(Exit(2).into());
+        }
+    }
+    for name in stems.iter().map(|s| format!("{s}.csv")).chain(["summary.csv".into(), "summary.json".into()]) {
+        outs.file(&dir.join(name), "--out")?;
+    }
+    Ok(())
+}
+
+/// Every member's CSV, the summary CSV and the summary JSON into `dir`.
+fn write_out(dir: &Path, names: &[&str], varies: &[Vary], members: &[Member], title: &str) -> anyhow::Result<()> {
+    for m in members {
+        let path = dir.join(format!("{}.csv", m.stem));
+        write_atomic(&path, |w| m.run.recording.write_csv(w))?;
+    }
+    let csv = dir.join("summary.csv");
+    write_atomic(&csv, |w| w.write_all(summary_csv(names, members).as_bytes()))?;
+    let json = dir.join("summary.json");
+    let value = summary_json(title, varies, members);
+    write_atomic(&json, |w| writeln!(w, "{}", serde_json::to_string_pretty(&value).expect("JSON")))?;
+    outln!("wrote {} member CSVs, {} and {}", members.len(), csv.display(), json.display());
+    Ok(())
+}
+
+/// 1 when a member diverged (each said), 3 when one halted on an overload as asked, else 0.
+fn exit_code(members: &[Member], halt_on_overload: bool) -> u8 {
     let halted = members.iter().any(|m| m.run.halted && !m.run.overloads.is_empty());
     let mut diverged = false;
-    for m in &members {
+    for m in members {
         if let Some(d) = &m.run.diverged {
             outln!(
                 "member `{}` diverged at t = {:.4} s: {} reached {:e} machine units; its figures end there",
@@ -147,13 +172,13 @@ pub fn sweep(a: &SweepArgs) -> anyhow::Result<u8> {
             diverged = true;
         }
     }
-    Ok(if diverged {
+    if diverged {
         1
-    } else if halted && a.run.halt_on_overload {
+    } else if halted && halt_on_overload {
         3
     } else {
         0
-    })
+    }
 }
 
 fn varies(specs: &[String]) -> anyhow::Result<Vec<Vary>> {
