@@ -5,7 +5,7 @@ use crate::catalogue::Effect;
 use crate::colour::NoiseEstimate;
 use crate::diagnosis::Diagnosis;
 use crate::diagnosis::Finding;
-use crate::experiment::separate;
+use crate::experiment::{separate, Experiment};
 use crate::fit::{fit, holdout, mean};
 use crate::model::{Model, SimError};
 use crate::nuisance::Context;
@@ -14,21 +14,20 @@ use std::collections::BTreeMap;
 use std::sync::Arc;
 
 impl Work<'_> {
-    /// Each effect's share of the held-out gain, ambiguity and its experiment, the verdict.
-    pub fn conclude(
+    /// Each effect of the explanation in the order it was chosen, with what it buys: the model
+    /// with the effects up to it refitted (the last is the explanation itself), its held-out
+    /// error, the share of the error it removes in noise units; and the extended patch's
+    /// held-out error.
+    fn findings(
         &mut self,
         ctx: Context,
-        mut e: Explored,
-        mut x: Explanation,
-    ) -> Result<(Diagnosis, Option<Model>), SimError> {
-        let (pred, noise_estimates) = self.judge_noise(ctx, &e, &mut x)?;
-        let sigma = mean(&self.noise).max(1e-4);
-        // Under coloured noise a BIC overstates how well the recordings tell explanations apart.
-        let evidence = crate::colour::evidence_scale(&noise_estimates);
-        let baseline_holdout = holdout(&self.base_model, ctx, &e.baseline.values)?;
-        self.tick("held out the patch as it is");
+        e: &Explored,
+        x: &mut Explanation,
+        baseline_holdout: &BTreeMap<String, f64>,
+        sigma: f64,
+    ) -> Result<(Vec<Finding>, BTreeMap<String, f64>), SimError> {
         let mut findings = Vec::new();
-        let mut before = mean(&baseline_holdout);
+        let mut before = mean(baseline_holdout);
         let mut extended_holdout = baseline_holdout.clone();
         let mut offset = 0;
         for k in 0..x.chosen.len() {
@@ -78,6 +77,71 @@ impl Work<'_> {
                 x.model = Some(m);
             }
         }
+        Ok((findings, extended_holdout))
+    }
+
+    /// The ranked explanations that tie with the leading effect `first` (by BIC, weighed as
+    /// the evidence it is under the noise found, or by prediction), and the experiment that
+    /// separates it from the first of them.
+    fn ties(
+        &mut self,
+        ctx: Context,
+        e: &mut Explored,
+        x: &Explanation,
+        first: &Finding,
+        evidence: f64,
+        sigma: f64,
+    ) -> Result<(Vec<String>, Option<Experiment>), SimError> {
+        let mut ambiguous_with = Vec::new();
+        let lead = e.ranked.iter().find(|r| r.hypothesis.id == first.hypothesis.id);
+        let best = lead.map_or(f64::INFINITY, |r| r.fit.bic);
+        let predicts = lead.map_or(f64::INFINITY, |r| r.holdout);
+        for r in &e.ranked {
+            // A tie by the criterion, or by prediction: held-out errors that agree to a
+            // fiftieth of the noise, within a few ambiguity widths of BIC, are one tie.
+            // BIC differences count as the evidence they are worth under the noise found.
+            let apart = evidence * (r.fit.bic - best).abs();
+            let by_bic = apart < self.opts.ambiguity;
+            let by_prediction = apart < 3.0 * self.opts.ambiguity
+                && (r.holdout - predicts).abs() < 0.02 * sigma
+                && r.delta_bic < -self.opts.threshold;
+            if !x.chosen.iter().any(|c| c.id == r.hypothesis.id)
+                && !first.same_dials.contains(&r.hypothesis.id)
+                && (by_bic || by_prediction)
+            {
+                ambiguous_with.push(r.hypothesis.id.clone());
+            }
+        }
+        // Both ranked (the first cause and its rivals come from the ranking); were one not, no
+        // experiment is computed rather than a panic.
+        let rank = |id: &str| e.ranked.iter().position(|r| r.hypothesis.id == id);
+        let pair = ambiguous_with.first().and_then(|other| Some((rank(&first.hypothesis.id)?, rank(other)?)));
+        let Some((ia, ib)) = pair else { return Ok((ambiguous_with, None)) };
+        let mut model = |i: usize| match e.models[i].take() {
+            Some(m) => Ok(m),
+            None => self.model_of(std::slice::from_ref(&e.ranked[i].hypothesis)),
+        };
+        let (ma, mb) = (model(ia)?, model(ib)?);
+        let (va, vb) = (&e.ranked[ia].fit.values, &e.ranked[ib].fit.values);
+        let experiment = separate(&self.set.runs, &ma, va, &mb, vb, &self.noise, ctx.scales, ctx.nuis.offsets);
+        self.tick("the separating experiment");
+        Ok((ambiguous_with, experiment))
+    }
+
+    /// Each effect's share of the held-out gain, ambiguity and its experiment, the verdict.
+    pub fn conclude(
+        &mut self,
+        ctx: Context,
+        mut e: Explored,
+        mut x: Explanation,
+    ) -> Result<(Diagnosis, Option<Model>), SimError> {
+        let (pred, noise_estimates) = self.judge_noise(ctx, &e, &mut x)?;
+        let sigma = mean(&self.noise).max(1e-4);
+        // Under coloured noise a BIC overstates how well the recordings tell explanations apart.
+        let evidence = crate::colour::evidence_scale(&noise_estimates);
+        let baseline_holdout = holdout(&self.base_model, ctx, &e.baseline.values)?;
+        self.tick("held out the patch as it is");
+        let (findings, extended_holdout) = self.findings(ctx, &e, &mut x, &baseline_holdout, sigma)?;
         self.tick("held out the extended patch");
         self.cost("held out");
         let (mut causes, mut minor): (Vec<Finding>, Vec<Finding>) =
@@ -86,60 +150,14 @@ impl Work<'_> {
         if let Some(lead) = if causes.is_empty() { minor.first_mut() } else { causes.first_mut() } {
             lead.same_dials = self.same_dials(&e, &x, lead)?;
         }
-        let mut ambiguous_with = Vec::new();
-        let mut experiment = None;
-        if let Some(first) = causes.first().or(minor.first()) {
-            let lead = e.ranked.iter().find(|r| r.hypothesis.id == first.hypothesis.id);
-            let best = lead.map_or(f64::INFINITY, |r| r.fit.bic);
-            let predicts = lead.map_or(f64::INFINITY, |r| r.holdout);
-            for r in &e.ranked {
-                // A tie by the criterion, or by prediction: held-out errors that agree to a
-                // fiftieth of the noise, within a few ambiguity widths of BIC, are one tie.
-                // BIC differences count as the evidence they are worth under the noise found.
-                let apart = evidence * (r.fit.bic - best).abs();
-                let by_bic = apart < self.opts.ambiguity;
-                let by_prediction = apart < 3.0 * self.opts.ambiguity
-                    && (r.holdout - predicts).abs() < 0.02 * sigma
-                    && r.delta_bic < -self.opts.threshold;
-                if !x.chosen.iter().any(|c| c.id == r.hypothesis.id)
-                    && !first.same_dials.contains(&r.hypothesis.id)
-                    && (by_bic || by_prediction)
-                {
-                    ambiguous_with.push(r.hypothesis.id.clone());
-                }
-            }
-            // Both ranked (the first cause and its rivals come from the ranking); were one not, no
-            // experiment is computed rather than a panic.
-            let rank = |id: &str| e.ranked.iter().position(|r| r.hypothesis.id == id);
-            let pair = ambiguous_with.first().and_then(|other| Some((rank(&first.hypothesis.id)?, rank(other)?)));
-            if let Some((ia, ib)) = pair {
-                let mut model = |i: usize| match e.models[i].take() {
-                    Some(m) => Ok(m),
-                    None => self.model_of(std::slice::from_ref(&e.ranked[i].hypothesis)),
-                };
-                let (ma, mb) = (model(ia)?, model(ib)?);
-                let (va, vb) = (&e.ranked[ia].fit.values, &e.ranked[ib].fit.values);
-                let scales = ctx.scales;
-                experiment = separate(&self.set.runs, &ma, va, &mb, vb, &self.noise, scales, ctx.nuis.offsets);
-                self.tick("the separating experiment");
-            }
-        }
+        let (mut ambiguous_with, experiment) = match causes.first().or(minor.first()) {
+            Some(first) => self.ties(ctx, &mut e, &x, first, evidence, sigma)?,
+            None => (Vec::new(), None),
+        };
         self.cost("the separating experiment");
         let gain =
             if mean(&baseline_holdout) > 0.0 { 1.0 - mean(&extended_holdout) / mean(&baseline_holdout) } else { 0.0 };
-        let left = mean(&x.fit.nrmse);
-        let floor = mean(
-            &self.noise.iter().filter(|(c, _)| x.fit.nrmse.contains_key(*c)).map(|(c, v)| (c.clone(), *v)).collect(),
-        );
-        // A right model leaves the noise (in-sample error ≈ noise); a quarter more is structure left over.
-        let partial = (!x.chosen.is_empty() && left > 1.25 * floor).then(|| {
-            format!(
-                "the extended patch still leaves {:.2} % of full scale where the noise is about {:.2} %: the effect is {} only in part, or not exactly in the form the catalogue has",
-                100.0 * left,
-                100.0 * floor,
-                x.chosen.iter().map(|h| h.id.as_str()).collect::<Vec<_>>().join(" + ")
-            )
-        });
+        let partial = partial(&x, &self.noise);
         // Held to the held-out runs and to the residual left (`judge.rs`).
         let bought = crate::judge::bought(&baseline_holdout, &extended_holdout, sigma);
         let left = crate::judge::residual_left(ctx, &pred, &self.noise);
@@ -259,4 +277,20 @@ fn at_bound(causes: &[Finding]) -> Vec<String> {
             )
         })
         .collect()
+}
+
+/// Why the fit is partial, when it is: a right model leaves the noise (in-sample error ≈
+/// noise); a quarter more is structure left over.
+fn partial(x: &Explanation, noise: &BTreeMap<String, f64>) -> Option<String> {
+    let left = mean(&x.fit.nrmse);
+    let floor =
+        mean(&noise.iter().filter(|(c, _)| x.fit.nrmse.contains_key(*c)).map(|(c, v)| (c.clone(), *v)).collect());
+    (!x.chosen.is_empty() && left > 1.25 * floor).then(|| {
+            format!(
+                "the extended patch still leaves {:.2} % of full scale where the noise is about {:.2} %: the effect is {} only in part, or not exactly in the form the catalogue has",
+                100.0 * left,
+                100.0 * floor,
+                x.chosen.iter().map(|h| h.id.as_str()).collect::<Vec<_>>().join(" + ")
+            )
+        })
 }
