@@ -312,7 +312,13 @@ impl Diagnosed {
 
     /// `report.md`.
     fn markdown(&self) -> String {
-        patchboard_diagnose::markdown::markdown_left(&self.d, &self.set, &self.reported.sentences, &self.reported.left, &self.patch)
+        patchboard_diagnose::markdown::markdown_left(
+            &self.d,
+            &self.set,
+            &self.reported.sentences,
+            &self.reported.left,
+            &self.patch,
+        )
     }
 
     /// The symptoms of the patch as it is, one sentence per channel.
