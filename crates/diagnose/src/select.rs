@@ -2,7 +2,7 @@
 //! the pots screened; effects added greedily while they pay; each effect's share of the gain
 //! weighed against the noise; the verdict, and the experiment when two explanations tie.
 
-use crate::calibration::calibrate;
+use crate::calibration::{calibrate, Calibrated};
 use crate::fit::mean;
 use crate::manifest::Role;
 use crate::model::{Model, ModelOptions, SimError};
@@ -10,7 +10,7 @@ use crate::nuisance::Context;
 use crate::nuisance::{drift_screen, noise_level, Drift, Nuisances, Offsets, Scales};
 use crate::reading::Prediction;
 use crate::recordings::{Measured, RecordingSet};
-use crate::stages::{Explanation, Work};
+use crate::stages::{Explanation, Explored, Work};
 use crate::uncertain::Calibration;
 use patchboard_patch::Patch;
 use std::sync::atomic::AtomicUsize;
@@ -46,21 +46,16 @@ pub fn diagnose(base: &Patch, set: &RecordingSet, opts: &Options) -> Result<Diag
     let scales: Scales = base_model.machine().pens().map(|p| (p.id.clone(), p.full_scale.abs())).collect();
     let noise = noise_level(&set.runs, &scales);
     let sigma = mean(&noise).max(1e-4);
-    // The calibration first (the patch's uncertain constants and unknown initial states, from
-    // several starts), under per-run offsets and no drift: every model then starts from it.
-    let calibrated = if mopts.calibration.is_empty() {
-        None
-    } else {
-        let nuis = Nuisances { offsets: Offsets::PerRun, drift: Drift::Off };
-        let plain = Nuisances {
-            offsets: if opts.nuisances.offsets == Offsets::Auto { nuis.offsets } else { opts.nuisances.offsets },
-            ..nuis
-        };
-        let ctx = Context { runs: &est, scales: &scales, nuis: plain, validation: &val, sigma };
-        let c = calibrate(&base_model, ctx)?;
-        mopts.calibrated = Some(Arc::new(c.values.clone()));
-        base_model = Model::new(base, &[], &mopts)?;
-        Some(c)
+    // The calibration first: every model then starts from it.
+    let calibrated = match mopts.calibration.is_empty() {
+        true => None,
+        false => {
+            let ctx = Context { runs: &est, scales: &scales, nuis: opts.nuisances, validation: &val, sigma };
+            let c = calibrate_first(&base_model, ctx)?;
+            mopts.calibrated = Some(Arc::new(c.values.clone()));
+            base_model = Model::new(base, &[], &mopts)?;
+            Some(c)
+        }
     };
     let mut w = Work {
         base,
@@ -96,20 +91,10 @@ pub fn diagnose(base: &Patch, set: &RecordingSet, opts: &Options) -> Result<Diag
     let x = w.first(&e);
     let x = w.grow(ctx, &e.ranked, x)?;
     w.cost("effects added jointly");
-    // The drifting channels are screened at the explanation and at the patch as it is: an
-    // effect that bent towards a drift hides it from the first screen.
-    let mut drifts = vec![plain];
-    if given.drift == Drift::Auto {
-        let model = if x.chosen.is_empty() { None } else { Some(w.model_of(&x.chosen)?) };
-        let at_x = model.as_ref().unwrap_or(&w.base_model).simulate(&est, &x.fit.values)?;
-        let at_base = w.base_model.simulate(&est, &[])?;
-        for pred in [at_x, at_base] {
-            let d = drift_screen(&est, &ctx.residuals(&pred), &scales);
-            if !drifts.contains(&d) {
-                drifts.push(d);
-            }
-        }
-    }
+    let drifts = match given.drift {
+        Drift::Auto => drift_readings(&w, ctx, &x, plain)?,
+        _ => vec![plain],
+    };
     let readings: Vec<Nuisances> =
         offsets.iter().flat_map(|&o| drifts.iter().map(move |&d| Nuisances { offsets: o, drift: d })).collect();
     let mut best: Option<(Context, Explanation)> = None;
@@ -139,23 +124,48 @@ pub fn diagnose(base: &Patch, set: &RecordingSet, opts: &Options) -> Result<Diag
         return w.conclude(ctx, e, x).map(|(d, _)| finish(d));
     };
     let e = w.rescore(other, e)?;
-    let fresh = w.first(&e);
+    let xo = regrow(&mut w, other, &e, xo)?;
+    w.cost("effects added jointly under that reading");
+    w.conclude(other, e, xo).map(|(d, _)| finish(d))
+}
+
+/// The calibration stage (the patch's uncertain constants and unknown initial states, from
+/// several starts), under per-run offsets (or the offsets asked for) and no drift.
+fn calibrate_first(base_model: &Model, ctx: Context) -> Result<Calibrated, SimError> {
+    let offsets = if ctx.nuis.offsets == Offsets::Auto { Offsets::PerRun } else { ctx.nuis.offsets };
+    calibrate(base_model, Context { nuis: Nuisances { offsets, drift: Drift::Off }, ..ctx })
+}
+
+/// The drifts worth reading beside `plain`: the drifting channels are screened at the
+/// explanation and at the patch as it is (an effect that bent towards a drift hides it from
+/// the first screen).
+fn drift_readings(w: &Work, ctx: Context, x: &Explanation, plain: Drift) -> Result<Vec<Drift>, SimError> {
+    let mut drifts = vec![plain];
+    let model = if x.chosen.is_empty() { None } else { Some(w.model_of(&x.chosen)?) };
+    let at_x = model.as_ref().unwrap_or(&w.base_model).simulate(ctx.runs, &x.fit.values)?;
+    let at_base = w.base_model.simulate(ctx.runs, &[])?;
+    for pred in [at_x, at_base] {
+        let d = drift_screen(ctx.runs, &ctx.residuals(&pred), ctx.scales);
+        if !drifts.contains(&d) {
+            drifts.push(d);
+        }
+    }
+    Ok(drifts)
+}
+
+/// Under the better reading of the rig, the explanation grown again: from the ranking's best
+/// under it, and from what was refitted when that is another (the better of the two by BIC).
+fn regrow(w: &mut Work, other: Context, e: &Explored, xo: Explanation) -> Result<Explanation, SimError> {
+    let fresh = w.first(e);
     let same = |a: &Explanation, b: &Explanation| {
         a.chosen.len() == b.chosen.len() && a.chosen.iter().zip(&b.chosen).all(|(p, q)| p.id == q.id)
     };
-    let xo = if xo.chosen.is_empty() || same(&xo, &fresh) {
-        w.grow(other, &e.ranked, fresh)?
-    } else {
-        let a = w.grow(other, &e.ranked, xo)?;
-        let b = w.grow(other, &e.ranked, fresh)?;
-        if b.fit.bic < a.fit.bic {
-            b
-        } else {
-            a
-        }
-    };
-    w.cost("effects added jointly under that reading");
-    w.conclude(other, e, xo).map(|(d, _)| finish(d))
+    if xo.chosen.is_empty() || same(&xo, &fresh) {
+        return w.grow(other, &e.ranked, fresh);
+    }
+    let a = w.grow(other, &e.ranked, xo)?;
+    let b = w.grow(other, &e.ranked, fresh)?;
+    Ok(if b.fit.bic < a.fit.bic { b } else { a })
 }
 
 /// Every run of the set predicted by the patch as it is (calibrated, when it declares a

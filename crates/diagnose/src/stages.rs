@@ -170,40 +170,60 @@ impl Work<'_> {
             Ok((Arc::clone(h), f, m))
         };
         let mut scanned: Vec<Result<Single, SimError>> = hypotheses.par_iter().map(scan_at).collect();
-        // Pots mis-set together, when the screen's linear picture holds and each pot of the
-        // group adds to what the others explain; each is tried where the joint step lands.
+        // Pots mis-set together, when the screen's linear picture holds.
         if linear {
-            let mut groups = Vec::new();
-            for (k, candidates) in [(2, &screened.pairs), (3, &screened.triples)] {
-                for g in candidates {
-                    let (prior, fewer) = (choice_prior(dials, k), choice_prior(dials, k - 1));
-                    if delta_bic(&baseline, g.drop, k) + prior
-                        < delta_bic(&baseline, g.fewer, k - 1) + fewer - self.opts.threshold
-                    {
-                        let h = g.hypothesis().among(dials);
-                        wanted.insert(h.id.clone(), g.wanted.clone());
-                        groups.push(Arc::new(h));
-                    }
-                }
-            }
-            let this = &*self;
-            let scan_at = |h: &Arc<Hypothesis>| -> Result<Single, SimError> {
-                let m = this.model_of(std::slice::from_ref(h))?;
-                Ok((Arc::clone(h), finish(&m, ctx, &wanted[&h.id], None)?, m))
-            };
-            scanned.extend(groups.par_iter().map(scan_at).collect::<Vec<_>>());
+            scanned.extend(self.pot_groups(ctx, &baseline, &screened, dials));
         }
         // A hypothesis the patch refuses at its scan points (a feedback pot at 0, say) is left
         // out and said so; it does not end the diagnosis.
         let mut scanned: Vec<Single> = self.keep(scanned);
         scanned.sort_by(|a, b| a.1.bic.total_cmp(&b.1.bic));
         self.cost("every hypothesis scanned");
-        // Only those that could win refined (and measurement hypotheses, whose refinement needs
-        // no simulation): a hypothesis that cannot pay needs no interval.
-        // The ranks count within each family (pots, the rest), so that many pot groups that
-        // scan well leave the catalogue's best their refinement.
+        let singles = self.refine(ctx, &baseline, scanned);
+        let mut pairs: Vec<(Ranked, Model)> = self.keep(singles);
+        pairs.sort_by(|a, b| a.0.fit.bic.total_cmp(&b.0.fit.bic));
+        self.cost("the promising ones fitted");
+        let (ranked, models) = pairs.into_iter().map(|(r, m)| (r, Some(m))).unzip();
+        Ok(Explored { baseline, screened, ranked, models })
+    }
+
+    /// Pots mis-set together: each pair and triple of the screen that adds to what the fewer
+    /// pots explain by more than the threshold (with the prior of choosing them), each tried
+    /// where the joint step lands.
+    fn pot_groups(
+        &self,
+        ctx: Context,
+        baseline: &Fit,
+        screened: &Screen,
+        dials: usize,
+    ) -> Vec<Result<Single, SimError>> {
+        let mut groups = Vec::new();
+        let mut wanted: BTreeMap<String, Vec<f64>> = BTreeMap::new();
+        for (k, candidates) in [(2, &screened.pairs), (3, &screened.triples)] {
+            for g in candidates {
+                let (prior, fewer) = (choice_prior(dials, k), choice_prior(dials, k - 1));
+                if delta_bic(baseline, g.drop, k) + prior
+                    < delta_bic(baseline, g.fewer, k - 1) + fewer - self.opts.threshold
+                {
+                    let h = g.hypothesis().among(dials);
+                    wanted.insert(h.id.clone(), g.wanted.clone());
+                    groups.push(Arc::new(h));
+                }
+            }
+        }
+        let scan_at = |h: &Arc<Hypothesis>| -> Result<Single, SimError> {
+            let m = self.model_of(std::slice::from_ref(h))?;
+            Ok((Arc::clone(h), finish(&m, ctx, &wanted[&h.id], None)?, m))
+        };
+        groups.par_iter().map(scan_at).collect()
+    }
+
+    /// Only those that could win refined (and measurement hypotheses, whose refinement needs
+    /// no simulation): a hypothesis that cannot pay needs no interval. The ranks count within
+    /// each family (pots, the rest), so that many pot groups that scan well leave the
+    /// catalogue's best their refinement.
+    fn refine(&self, ctx: Context, baseline: &Fit, scanned: Vec<Single>) -> Vec<Result<(Ranked, Model), SimError>> {
         let threshold = self.opts.threshold;
-        let this = &*self;
         let mut seen = [0usize; 2];
         let ranks: Vec<usize> = scanned
             .iter()
@@ -213,7 +233,7 @@ impl Work<'_> {
                 seen[f] - 1
             })
             .collect();
-        let singles: Vec<Result<(Ranked, Model), SimError>> = scanned
+        scanned
             .into_par_iter()
             .zip(ranks)
             .map(|((h, scan, m), rank)| {
@@ -224,16 +244,11 @@ impl Work<'_> {
                 };
                 let promising = rank < most && scan.bic < baseline.bic - threshold;
                 let f = if promising || h.is_measurement() { fit(&m, ctx, Some(&scan.values), 4)? } else { scan };
-                this.tick(&format!("fitted {}", h.id));
-                let ho = this.ranked_holdout(&m, &f, ctx);
+                self.tick(&format!("fitted {}", h.id));
+                let ho = self.ranked_holdout(&m, &f, ctx);
                 Ok((Ranked { hypothesis: h, delta_bic: f.bic - baseline.bic, holdout: ho, fit: f }, m))
             })
-            .collect();
-        let mut pairs: Vec<(Ranked, Model)> = self.keep(singles);
-        pairs.sort_by(|a, b| a.0.fit.bic.total_cmp(&b.0.fit.bic));
-        self.cost("the promising ones fitted");
-        let (ranked, models) = pairs.into_iter().map(|(r, m)| (r, Some(m))).unzip();
-        Ok(Explored { baseline, screened, ranked, models })
+            .collect()
     }
 
     /// The explanation to grow from: the best single that pays and is distinct from absent.

@@ -21,8 +21,8 @@ pub struct Kind {
     pub name: &'static str,
     pub summary: &'static str,
     pub build: fn(&mut Ctx) -> Option<Box<dyn Component>>,
-    /// Fields naming an input besides `input` and `inputs`, each with the label its wire
-    /// carries in a schematic (e.g. a switch's `control`, drawn `ctl`).
+    /// Every field that names a wire (`input`, `inputs`, named ports such as a switch's
+    /// `control`), each with the label its wire carries in a schematic (`ctl`; empty: none).
     pub ports: &'static [(&'static str, &'static str)],
     /// How a schematic draws one: its symbol and what it writes inside and beside it.
     pub look: fn(&patchboard_patch::Component) -> Look,
