@@ -28,68 +28,117 @@ pub(super) struct Placement<'a> {
     pub crossings: usize,
 }
 
-pub(super) fn finish(p: Placement) -> Layout {
-    let Placement { s, edges, back, layer, layers, slots, sizes, routes, crossings } = p;
-    let n = s.nodes.len();
-    let mid = |i: usize| slots[i].y + slots[i].mid;
+/// A vertical run of a wire: its channel (left of that layer), its net, from y, to y.
+type Run = (usize, Net, i32, i32);
 
-    // Lanes under the drawing: one per source's feedback, shared where spans do not meet.
-    let floor = slots.iter().map(|s| s.y + s.h).max().unwrap_or(0) + GAP as i32;
-    let mut spans: HashMap<usize, (usize, usize)> = HashMap::new();
-    for (_, &(u, v)) in edges.iter().enumerate().filter(|(k, _)| back[*k]) {
-        let e = spans.entry(u).or_insert((layer[v], layer[u]));
-        e.0 = e.0.min(layer[v]);
+impl Placement<'_> {
+    fn mid(&self, i: usize) -> i32 {
+        self.slots[i].y + self.slots[i].mid
     }
-    let mut by_start: Vec<(usize, (usize, usize))> = spans.into_iter().collect();
-    by_start.sort_by_key(|&(u, (a, b))| (a, b, u));
-    let mut lane_end: Vec<usize> = Vec::new();
-    let mut lane_of: HashMap<usize, i32> = HashMap::new();
-    for (u, (a, b)) in by_start {
-        let lane = match lane_end.iter().position(|&e| e + 1 < a) {
-            Some(l) => l,
-            None => {
-                lane_end.push(0);
-                lane_end.len() - 1
+
+    /// Lanes under the drawing, from `floor` down: one per source's feedback, shared where
+    /// spans do not meet; each source's lane height, and how many lanes.
+    fn lanes(&self, floor: i32) -> (HashMap<usize, i32>, usize) {
+        let (edges, layer) = (&self.edges, &self.layer);
+        let mut spans: HashMap<usize, (usize, usize)> = HashMap::new();
+        for (_, &(u, v)) in edges.iter().enumerate().filter(|(k, _)| self.back[*k]) {
+            let e = spans.entry(u).or_insert((layer[v], layer[u]));
+            e.0 = e.0.min(layer[v]);
+        }
+        let mut by_start: Vec<(usize, (usize, usize))> = spans.into_iter().collect();
+        by_start.sort_by_key(|&(u, (a, b))| (a, b, u));
+        let mut lane_end: Vec<usize> = Vec::new();
+        let mut lane_of: HashMap<usize, i32> = HashMap::new();
+        for (u, (a, b)) in by_start {
+            let lane = match lane_end.iter().position(|&e| e + 1 < a) {
+                Some(l) => l,
+                None => {
+                    lane_end.push(0);
+                    lane_end.len() - 1
+                }
+            };
+            lane_end[lane] = b;
+            lane_of.insert(u, floor + lane as i32 * LANE + LANE / 2);
+        }
+        (lane_of, lane_end.len())
+    }
+
+    /// Input ports: a node's wires in the order of the heights they come from.
+    fn ports(&self, lane_of: &HashMap<usize, i32>) -> Vec<i32> {
+        let (edges, routes) = (&self.edges, &self.routes);
+        let comes_from =
+            |k: usize| if self.back[k] { lane_of[&edges[k].0] } else { self.mid(routes[k][routes[k].len() - 2]) };
+        let mut port = vec![0i32; edges.len()];
+        for v in 0..self.s.nodes.len() {
+            let mut incoming: Vec<(i32, usize)> =
+                (0..edges.len()).filter(|&k| edges[k].1 == v).map(|k| (comes_from(k), k)).collect();
+            incoming.sort();
+            let (sh, count) = (self.sizes[v].3, incoming.len() as i32);
+            for (j, (_, k)) in incoming.into_iter().enumerate() {
+                port[k] = self.slots[v].y + (j as i32 + 1) * sh / (count + 1);
             }
-        };
-        lane_end[lane] = b;
-        lane_of.insert(u, floor + lane as i32 * LANE + LANE / 2);
+        }
+        port
     }
 
-    // Input ports: a node's wires in the order of the heights they come from.
-    let comes_from = |k: usize| if back[k] { lane_of[&edges[k].0] } else { mid(routes[k][routes[k].len() - 2]) };
-    let mut port = vec![0i32; edges.len()];
-    for v in 0..n {
-        let mut incoming: Vec<(i32, usize)> =
-            (0..edges.len()).filter(|&k| edges[k].1 == v).map(|k| (comes_from(k), k)).collect();
-        incoming.sort();
-        let (sh, count) = (sizes[v].3, incoming.len() as i32);
-        for (j, (_, k)) in incoming.into_iter().enumerate() {
-            port[k] = slots[v].y + (j as i32 + 1) * sh / (count + 1);
+    /// Every wire's vertical runs (channel c is left of layer c).
+    fn runs(&self, lane_of: &HashMap<usize, i32>, port: &[i32]) -> Vec<Vec<Run>> {
+        let layer = &self.layer;
+        let mut runs: Vec<Vec<Run>> = Vec::with_capacity(self.edges.len());
+        for (k, r) in self.routes.iter().enumerate() {
+            let (u, v) = self.edges[k];
+            if self.back[k] {
+                let lane = lane_of[&u];
+                runs.push(vec![
+                    (layer[u] + 1, (u, layer[u] + 1, Dir::Back), self.mid(u), lane),
+                    (layer[v], (u, layer[v], Dir::Back), lane, port[k]),
+                ]);
+            } else {
+                let list = (0..r.len() - 1)
+                    .map(|j| {
+                        let c = self.slots[r[j + 1]].layer;
+                        let to = if j + 2 == r.len() { port[k] } else { self.mid(r[j + 1]) };
+                        (c, (u, c, Dir::Forward), self.mid(r[j]), to)
+                    })
+                    .collect();
+                runs.push(list);
+            }
         }
+        runs
     }
 
-    // Vertical runs: (channel, net, from y, to y) per wire; channel c is left of layer c.
-    let mut runs: Vec<Vec<(usize, Net, i32, i32)>> = Vec::with_capacity(edges.len());
-    for (k, r) in routes.iter().enumerate() {
-        let (u, v) = edges[k];
-        if back[k] {
-            let lane = lane_of[&u];
-            runs.push(vec![
-                (layer[u] + 1, (u, layer[u] + 1, Dir::Back), mid(u), lane),
-                (layer[v], (u, layer[v], Dir::Back), lane, port[k]),
-            ]);
-        } else {
-            let list = (0..r.len() - 1)
-                .map(|j| {
-                    let c = slots[r[j + 1]].layer;
-                    let to = if j + 2 == r.len() { port[k] } else { mid(r[j + 1]) };
-                    (c, (u, c, Dir::Forward), mid(r[j]), to)
-                })
-                .collect();
-            runs.push(list);
+    /// Columns and channels across: each layer's column width and x, each channel's width
+    /// (its tracks, and room at its right for the labels at the next layer's inputs), and the
+    /// drawing's width (wide enough for the title, 20 px, and the caption, 13 px, too).
+    fn columns(&self, tracks: &[i32]) -> (Vec<i32>, Vec<i32>, i32) {
+        let (s, layer, layers) = (self.s, &self.layer, self.layers);
+        let mut col_w = vec![30i32; layers];
+        for (i, sz) in self.sizes.iter().enumerate() {
+            col_w[layer[i]] = col_w[layer[i]].max(sz.0);
         }
+        let mut label_w = vec![0i32; layers + 1];
+        for (k, e) in s.edges.iter().enumerate() {
+            if let Some(t) = &e.label {
+                let c = layer[self.edges[k].1];
+                label_w[c] = label_w[c].max(text_width(t) * 11 / 12);
+            }
+        }
+        let ch_w: Vec<i32> =
+            tracks.iter().zip(&label_w).map(|(&t, &lw)| (PAD_L + t * TRACK + lw + 14).max(36)).collect();
+        let mut col_x = vec![0i32; layers];
+        let mut x = MARGIN + ch_w[0];
+        for l in 0..layers {
+            col_x[l] = x;
+            x += col_w[l] + ch_w[l + 1];
+        }
+        let heading = (text_width(&s.title) * 20 / 12).max(s.caption.as_deref().map_or(0, |c| text_width(c) * 13 / 12));
+        (col_w, col_x, (x + MARGIN).max(heading + 2 * MARGIN))
     }
+}
+
+/// Each net's track within its channel, and how many tracks each channel has: nets whose
+/// spans do not meet share a track.
+fn tracks(runs: &[Vec<Run>], layers: usize) -> (HashMap<Net, i32>, Vec<i32>) {
     let mut extent: HashMap<Net, (i32, i32)> = HashMap::new();
     for &(_, net, a, b) in runs.iter().flatten() {
         let e = extent.entry(net).or_insert((a.min(b), a.max(b)));
@@ -114,29 +163,17 @@ pub(super) fn finish(p: Placement) -> Layout {
         }
         *count = ends.len() as i32;
     }
+    (track, tracks)
+}
 
-    // Columns, and room at a channel's right for the labels at the next layer's inputs.
-    let mut col_w = vec![30i32; layers];
-    for (i, sz) in sizes.iter().enumerate() {
-        col_w[layer[i]] = col_w[layer[i]].max(sz.0);
-    }
-    let mut label_w = vec![0i32; layers + 1];
-    for (k, e) in s.edges.iter().enumerate() {
-        if let Some(t) = &e.label {
-            let c = layer[edges[k].1];
-            label_w[c] = label_w[c].max(text_width(t) * 11 / 12);
-        }
-    }
-    let ch_w: Vec<i32> = tracks.iter().zip(&label_w).map(|(&t, &lw)| (PAD_L + t * TRACK + lw + 14).max(36)).collect();
-    let mut col_x = vec![0i32; layers];
-    let mut x = MARGIN + ch_w[0];
-    for l in 0..layers {
-        col_x[l] = x;
-        x += col_w[l] + ch_w[l + 1];
-    }
-    // Wide enough for the title (20 px) and the caption (13 px) too.
-    let heading = (text_width(&s.title) * 20 / 12).max(s.caption.as_deref().map_or(0, |c| text_width(c) * 13 / 12));
-    let width = (x + MARGIN).max(heading + 2 * MARGIN);
+pub(super) fn finish(p: Placement) -> Layout {
+    let floor = p.slots.iter().map(|s| s.y + s.h).max().unwrap_or(0) + GAP as i32;
+    let (lane_of, lane_count) = p.lanes(floor);
+    let port = p.ports(&lane_of);
+    let runs = p.runs(&lane_of, &port);
+    let (track, track_counts) = tracks(&runs, p.layers);
+    let (col_w, col_x, width) = p.columns(&track_counts);
+    let Placement { s, edges, back, layer, layers, slots, sizes, routes, crossings } = p;
     let track_x = |net: &Net| {
         let c = net.1;
         let start = if c == 0 { MARGIN } else { col_x[c - 1] + col_w[c - 1] };
@@ -189,7 +226,7 @@ pub(super) fn finish(p: Placement) -> Layout {
         });
     }
     let junctions = junctions(&edges, &wires);
-    let height = floor + lane_end.len() as i32 * LANE + MARGIN;
+    let height = floor + lane_count as i32 * LANE + MARGIN;
     Layout { nodes, wires, junctions, layers, crossings, width: width as u32, height: height as u32 }
 }
 
