@@ -410,6 +410,35 @@ fn read_csv(path: &Path, commands: &[&str], named_at: &Location) -> Result<Colum
         }
     }
     let mut rdr = csv::ReaderBuilder::new().trim(csv::Trim::All).from_reader(text.as_bytes());
+    let (header, ti) = header(&mut rdr, commands, &at)?;
+    let (t, mut data) = rows(&mut rdr, &header, ti, &at)?;
+    if t.len() < 10 {
+        return Err(err(1, format!("only {} samples: a run needs at least 10", t.len())));
+    }
+    let mut channels = BTreeMap::new();
+    let mut columns = BTreeMap::new();
+    for (i, h) in header.into_iter().enumerate() {
+        if i == ti {
+            continue;
+        }
+        let col = std::mem::take(&mut data[i]);
+        if commands.contains(&h.as_str()) {
+            columns.insert(h, col);
+        } else {
+            channels.insert(h, col);
+        }
+    }
+    Ok((t, channels, columns))
+}
+
+/// The header: the columns' names (each once, `t` among them, every column the manifest feeds
+/// to a command), and where `t` is.
+fn header(
+    rdr: &mut csv::Reader<&[u8]>,
+    commands: &[&str],
+    at: &dyn Fn(usize) -> Location,
+) -> Result<(Vec<String>, usize), Diagnostics> {
+    let err = |line: usize, m: String| Diagnostics::from(Diagnostic::new(at(line), m));
     let header: Vec<String> =
         rdr.headers().map_err(|e| err(1, format!("bad header: {e}")))?.iter().map(str::to_string).collect();
     let mut diags = Diagnostics::default();
@@ -434,6 +463,18 @@ fn read_csv(path: &Path, commands: &[&str], named_at: &Location) -> Result<Colum
     if !diags.is_empty() {
         return Err(diags);
     }
+    Ok((header, ti))
+}
+
+/// Every row: the times (increasing, from t ≥ 0, within a day) and each column's numbers
+/// (finite and of sane size).
+fn rows(
+    rdr: &mut csv::Reader<&[u8]>,
+    header: &[String],
+    ti: usize,
+    at: &dyn Fn(usize) -> Location,
+) -> Result<(Vec<f64>, Vec<Vec<f64>>), Diagnostics> {
+    let err = |line: usize, m: String| Diagnostics::from(Diagnostic::new(at(line), m));
     let mut t = Vec::new();
     let mut data: Vec<Vec<f64>> = vec![Vec::new(); header.len()];
     for (k, rec) in rdr.records().enumerate() {
@@ -476,21 +517,5 @@ fn read_csv(path: &Path, commands: &[&str], named_at: &Location) -> Result<Colum
         }
         t.push(tv);
     }
-    if t.len() < 10 {
-        return Err(err(1, format!("only {} samples: a run needs at least 10", t.len())));
-    }
-    let mut channels = BTreeMap::new();
-    let mut columns = BTreeMap::new();
-    for (i, h) in header.into_iter().enumerate() {
-        if i == ti {
-            continue;
-        }
-        let col = std::mem::take(&mut data[i]);
-        if commands.contains(&h.as_str()) {
-            columns.insert(h, col);
-        } else {
-            channels.insert(h, col);
-        }
-    }
-    Ok((t, channels, columns))
+    Ok((t, data))
 }
