@@ -9,11 +9,11 @@ use crate::experiment::{separate, Experiment};
 use crate::fit::{fit, holdout, mean};
 use crate::model::{Model, SimError};
 use crate::nuisance::Context;
-use crate::stages::{Explanation, Explored, Work};
+use crate::stages::{Explanation, Explored, Search};
 use std::collections::BTreeMap;
 use std::sync::Arc;
 
-impl Work<'_> {
+impl Search<'_> {
     /// Each effect of the explanation in the order it was chosen, with what it buys: the model
     /// with the effects up to it refitted (the last is the explanation itself), its held-out
     /// error, the share of the error it removes in noise units; and the extended patch's
@@ -231,7 +231,7 @@ impl Work<'_> {
     }
 }
 
-impl Work<'_> {
+impl Search<'_> {
     /// The explanation's prediction of the fitted runs, and the noise judged from the residual
     /// it leaves, white or coloured (`colour.rs`): every share and the verdict are judged
     /// against it from here on.

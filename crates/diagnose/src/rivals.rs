@@ -6,13 +6,13 @@
 use crate::catalogue::Effect;
 use crate::diagnosis::Finding;
 use crate::model::SimError;
-use crate::stages::{Explanation, Explored, Work};
+use crate::stages::{Explanation, Explored, Search};
 
 /// How close a freed pot must come to the dial the leading effect sets, as a fraction of it,
 /// to be the same change.
 const SAME_DIAL: f64 = 0.02;
 
-impl Work<'_> {
+impl Search<'_> {
     /// The hypotheses of the ranking that move the very dials `lead` moves, to where it moves
     /// them: pots freed that land within 2 % of its dials, whatever their score (they pay for
     /// the search through the pots); another effect on the same pots only when it fits as well.

@@ -10,7 +10,7 @@ use crate::nuisance::Context;
 use crate::nuisance::{drift_screen, noise_level, Drift, Nuisances, Offsets, Scales};
 use crate::reading::Prediction;
 use crate::recordings::{Measured, RecordingSet};
-use crate::stages::{Explanation, Explored, Work};
+use crate::stages::{Explanation, Explored, Search};
 use crate::uncertain::Calibration;
 use patchboard_patch::Patch;
 use std::sync::atomic::AtomicUsize;
@@ -57,7 +57,7 @@ pub fn diagnose(base: &Patch, set: &RecordingSet, opts: &Options) -> Result<Diag
             Some(c)
         }
     };
-    let mut w = Work {
+    let mut w = Search {
         base,
         set,
         opts,
@@ -139,7 +139,7 @@ fn calibrate_first(base_model: &Model, ctx: Context) -> Result<Calibrated, SimEr
 /// The drifts worth reading beside `plain`: the drifting channels are screened at the
 /// explanation and at the patch as it is (an effect that bent towards a drift hides it from
 /// the first screen).
-fn drift_readings(w: &Work, ctx: Context, x: &Explanation, plain: Drift) -> Result<Vec<Drift>, SimError> {
+fn drift_readings(w: &Search, ctx: Context, x: &Explanation, plain: Drift) -> Result<Vec<Drift>, SimError> {
     let mut drifts = vec![plain];
     let model = if x.chosen.is_empty() { None } else { Some(w.model_of(&x.chosen)?) };
     let at_x = model.as_ref().unwrap_or(&w.base_model).simulate(ctx.runs, &x.fit.values)?;
@@ -155,7 +155,7 @@ fn drift_readings(w: &Work, ctx: Context, x: &Explanation, plain: Drift) -> Resu
 
 /// Under the better reading of the rig, the explanation grown again: from the ranking's best
 /// under it, and from what was refitted when that is another (the better of the two by BIC).
-fn regrow(w: &mut Work, other: Context, e: &Explored, xo: Explanation) -> Result<Explanation, SimError> {
+fn regrow(w: &mut Search, other: Context, e: &Explored, xo: Explanation) -> Result<Explanation, SimError> {
     let fresh = w.first(e);
     let same = |a: &Explanation, b: &Explanation| {
         a.chosen.len() == b.chosen.len() && a.chosen.iter().zip(&b.chosen).all(|(p, q)| p.id == q.id)

@@ -21,8 +21,9 @@ use std::sync::Arc;
 /// A hypothesis with its fit and its model.
 type Single = (Arc<Hypothesis>, Fit, Model);
 
-/// What every stage shares.
-pub(crate) struct Work<'a> {
+/// The search for an explanation: what every stage shares (the patch, the set, the options,
+/// the base model, the noise, the costs so far).
+pub(crate) struct Search<'a> {
     pub base: &'a Patch,
     pub set: &'a RecordingSet,
     pub opts: &'a Options<'a>,
@@ -60,7 +61,7 @@ fn distinct_from_absent(hs: &[Arc<Hypothesis>], fit: &Fit) -> bool {
         .all(|(p, (lo, hi))| lo.is_finite() && hi.is_finite() && !(*lo <= p.neutral && p.neutral <= *hi))
 }
 
-impl Work<'_> {
+impl Search<'_> {
     pub fn sims(&self) -> f64 {
         self.mopts.count.load(Ordering::Relaxed) as f64 / self.set.runs.len().max(1) as f64
     }

@@ -6,11 +6,11 @@
 //! sample-hold instants and the end.
 
 use crate::config::RunError;
-use crate::sim::{Landings, Sim, INSIDE};
+use crate::sim::{Landings, RunInProgress, INSIDE};
 use crate::solver::{dopri_dense, dopri_step};
 
 /// Returns the time reached (machine time) and whether the run halted.
-pub(crate) fn run(sim: &mut Sim) -> Result<(f64, bool), RunError> {
+pub(crate) fn run(sim: &mut RunInProgress) -> Result<(f64, bool), RunError> {
     let (p, cfg) = (sim.p, sim.cfg);
     let beta = sim.beta();
     let t_end = sim.t_end();

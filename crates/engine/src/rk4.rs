@@ -9,7 +9,7 @@
 //! step at every switch.
 
 use crate::config::RunError;
-use crate::sim::{Landings, Sim};
+use crate::sim::{Landings, RunInProgress};
 use crate::solver::hermite;
 
 /// Mode changes located within one grid step before the rest of it is taken as the machine
@@ -17,7 +17,7 @@ use crate::solver::hermite;
 const MAX_EVENTS_PER_STEP: usize = 64;
 
 /// Returns the time reached (machine time) and whether the run halted.
-pub(crate) fn run(sim: &mut Sim) -> Result<(f64, bool), RunError> {
+pub(crate) fn run(sim: &mut RunInProgress) -> Result<(f64, bool), RunError> {
     let p = sim.p;
     let beta = sim.beta();
     let (h0, t_end) = (sim.cfg.dt * beta, sim.t_end());

@@ -4,7 +4,7 @@
 use crate::config::{Method, RunConfig, RunError};
 use crate::machine::Machine;
 use crate::recorder::Run;
-use crate::sim::Sim;
+use crate::sim::RunInProgress;
 
 impl Machine {
     /// The shortest delay τ (problem time) of the program, and its component.
@@ -29,7 +29,7 @@ impl Machine {
                 )));
             }
         }
-        let mut sim = Sim::new(self, cfg);
+        let mut sim = RunInProgress::new(self, cfg);
         if sim.start() {
             return Ok(sim.finish(0.0, true));
         }

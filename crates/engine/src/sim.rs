@@ -61,7 +61,7 @@ impl Landings {
 }
 
 /// One run in progress.
-pub(crate) struct Sim<'m> {
+pub(crate) struct RunInProgress<'m> {
     pub m: &'m Machine,
     pub p: &'m Program,
     pub cfg: &'m RunConfig,
@@ -88,10 +88,10 @@ pub(crate) struct Sim<'m> {
     pub chatter_at: Option<f64>,
 }
 
-impl<'m> Sim<'m> {
+impl<'m> RunInProgress<'m> {
     pub(crate) fn new(m: &'m Machine, cfg: &'m RunConfig) -> Self {
         let p = &m.program;
-        Sim {
+        RunInProgress {
             m,
             p,
             cfg,
@@ -134,7 +134,7 @@ impl<'m> Sim<'m> {
         self.eval_here_piece(t, t);
     }
 
-    /// As [`Sim::eval_here`], on the command pieces that hold at `piece_at`.
+    /// As [`RunInProgress::eval_here`], on the command pieces that hold at `piece_at`.
     pub fn eval_here_piece(&mut self, t: f64, piece_at: f64) {
         self.within = None;
         let Work { v, k, .. } = &mut self.w;

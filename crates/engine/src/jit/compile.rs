@@ -22,8 +22,9 @@ use cranelift_jit::{JITBuilder, JITModule};
 use cranelift_module::{default_libcall_names, FuncId, Linkage, Module};
 use std::mem::offset_of;
 
+/// The six entry points compiled for a program (the module doc says what each computes).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-enum What {
+enum Entry {
     Eval,
     Rates,
     Live,
@@ -58,17 +59,17 @@ pub(crate) fn compile(
     let all = vec![true; p.signals];
     let mut ids: Vec<FuncId> = Vec::new();
     let functions = [
-        ("pb_eval", What::Eval),
-        ("pb_rates", What::Rates),
-        ("pb_live", What::Live),
-        ("pb_within", What::Within),
-        ("pb_step", What::Step),
-        ("pb_end", What::End),
+        ("pb_eval", Entry::Eval),
+        ("pb_rates", Entry::Rates),
+        ("pb_live", Entry::Live),
+        ("pb_within", Entry::Within),
+        ("pb_step", Entry::Step),
+        ("pb_end", Entry::End),
     ];
     for (name, what) in functions {
         let mut ctx = module.make_context();
         ctx.func.signature.params.push(AbiParam::new(ptr));
-        if matches!(what, What::Live | What::Within | What::End) {
+        if matches!(what, Entry::Live | Entry::Within | Entry::End) {
             ctx.func.signature.returns.push(AbiParam::new(I32));
         }
         let mut fbc = FunctionBuilderContext::new();
@@ -174,7 +175,7 @@ struct Counts {
 /// `read_back`: those a called-back block reads); how many numbers it must have read.
 fn body(
     e: &mut Emitter,
-    what: What,
+    what: Entry,
     p: &Program,
     frame: Value,
     [x, dx]: [Value; 2],
@@ -183,34 +184,34 @@ fn body(
 ) -> usize {
     let ptr = e.ptr;
     match what {
-        What::Eval | What::Rates => {
+        Entry::Eval | Entry::Rates => {
             let xs = e.states(p, x);
             let free = e.free(p);
-            e.signals(p, &xs, if what == What::Eval { all } else { read_back }, None);
+            e.signals(p, &xs, if what == Entry::Eval { all } else { read_back }, None);
             let rates = e.rates(p, &free);
             e.store_pairs(&rates, dx);
             e.b.ins().return_(&[]);
             c.eval
         }
-        What::Live => {
+        Entry::Live => {
             e.next = c.eval as i32;
             let xs = e.states(p, x);
             let differs = e.live(p, &xs);
             e.b.ins().return_(&[differs]);
             c.ranges
         }
-        What::Within => {
+        Entry::Within => {
             e.next = c.ranges as i32;
             let ok = e.within(p);
             e.b.ins().return_(&[ok]);
             c.all
         }
-        What::Step => {
+        Entry::Step => {
             step(e, p, frame, ptr, x, dx, read_back);
             e.b.ins().return_(&[]);
             c.eval
         }
-        What::End => {
+        Entry::End => {
             let xs = e.states(p, x);
             let free = e.free(p);
             e.signals(p, &xs, all, None);
