@@ -111,28 +111,7 @@ pub(crate) fn layout(s: &Schematic) -> Result<Layout, PlotError> {
     }
     let crossings = reduce_crossings(&slots, &near, &mut order);
 
-    // Heights.
-    // Each layer starts centred on one line, so the rounds have no slope to follow.
-    for list in &order {
-        let total: i32 = list.iter().map(|&i| slots[i].h + GAP as i32).sum();
-        let mut y = TOP - total / 2;
-        for &i in list {
-            slots[i].y = y;
-            y += slots[i].h + GAP as i32;
-        }
-    }
-    for round in 0..ROUNDS {
-        let down = round % 2 == 0;
-        let ls: Vec<usize> = if down { (0..layers_n).collect() } else { (0..layers_n).rev().collect() };
-        for l in ls {
-            place_layer(&mut slots, &near, &order[l]);
-        }
-    }
-    straighten(&mut slots, &order, &dummies);
-    let top = slots.iter().map(|s| s.y).min().unwrap_or(TOP);
-    for sl in &mut slots {
-        sl.y += TOP - top;
-    }
+    heights(&mut slots, &near, &order, &dummies);
     Ok(super::route::finish(super::route::Placement {
         s,
         edges,
@@ -144,6 +123,32 @@ pub(crate) fn layout(s: &Schematic) -> Result<Layout, PlotError> {
         routes,
         crossings,
     }))
+}
+
+/// The slots' heights: each layer started centred on one line (so the rounds have no slope to
+/// follow), placed by its neighbours in alternate sweeps down and up, the long wires
+/// straightened, the whole moved to start at the top.
+fn heights(slots: &mut [Slot], near: &[Vec<usize>], order: &[Vec<usize>], dummies: &HashMap<Net, usize>) {
+    for list in order {
+        let total: i32 = list.iter().map(|&i| slots[i].h + GAP as i32).sum();
+        let mut y = TOP - total / 2;
+        for &i in list {
+            slots[i].y = y;
+            y += slots[i].h + GAP as i32;
+        }
+    }
+    for round in 0..ROUNDS {
+        let down = round % 2 == 0;
+        let ls: Vec<usize> = if down { (0..order.len()).collect() } else { (0..order.len()).rev().collect() };
+        for l in ls {
+            place_layer(slots, near, &order[l]);
+        }
+    }
+    straighten(slots, order, dummies);
+    let top = slots.iter().map(|s| s.y).min().unwrap_or(TOP);
+    for sl in slots.iter_mut() {
+        sl.y += TOP - top;
+    }
 }
 
 /// The edges that close a loop, found by a depth-first search from the nodes nothing feeds.
