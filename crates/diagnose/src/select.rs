@@ -47,15 +47,14 @@ pub fn diagnose(base: &Patch, set: &RecordingSet, opts: &Options) -> Result<Diag
     let noise = noise_level(&set.runs, &scales);
     let sigma = mean(&noise).max(1e-4);
     // The calibration first: every model then starts from it.
-    let calibrated = match mopts.calibration.is_empty() {
-        true => None,
-        false => {
-            let ctx = Context { runs: &est, scales: &scales, nuis: opts.nuisances, validation: &val, sigma };
-            let c = calibrate_first(&base_model, ctx)?;
-            mopts.calibrated = Some(Arc::new(c.values.clone()));
-            base_model = Model::new(base, &[], &mopts)?;
-            Some(c)
-        }
+    let calibrated = if mopts.calibration.is_empty() {
+        None
+    } else {
+        let ctx = Context { runs: &est, scales: &scales, nuis: opts.nuisances, validation: &val, sigma };
+        let c = calibrate_first(&base_model, ctx)?;
+        mopts.calibrated = Some(Arc::new(c.values.clone()));
+        base_model = Model::new(base, &[], &mopts)?;
+        Some(c)
     };
     let mut w = Search {
         base,
