@@ -15,6 +15,7 @@ use pyo3::types::{PyBytes, PyDict, PyList};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
+use patchboard_diagnose::markdown::markdown_left;
 use patchboard_diagnose::reported::Reported;
 use patchboard_diagnose::{
     charts, report, Catalogue, Diagnosis, Drift, Manifest, Nuisances, Offsets, Options, RecordingSet, Strategy,
@@ -312,13 +313,8 @@ impl Diagnosed {
 
     /// `report.md`.
     fn markdown(&self) -> String {
-        patchboard_diagnose::markdown::markdown_left(
-            &self.d,
-            &self.set,
-            &self.reported.sentences,
-            &self.reported.left,
-            &self.patch,
-        )
+        let r = &self.reported;
+        markdown_left(&self.d, &self.set, &r.sentences, &r.left, &self.patch)
     }
 
     /// The symptoms of the patch as it is, one sentence per channel.

@@ -4,7 +4,7 @@
 //! locates the instant the sum changes sign (on both methods), so a switch does not depend
 //! on the step size.
 
-use super::component::{At, Component, Guard, Kind, Look, Lowering, INPUT};
+use super::component::{Component, Decides, Guard, Kind, Look, Switched, INPUT};
 use crate::build::Ctx;
 use crate::jit::{emitter::Emitter, walk::Walk};
 use crate::signal::{sum, Term};
@@ -18,46 +18,21 @@ pub const KIND: Kind = Kind {
     look: |_| Look::new("comparator"),
 };
 
+/// The comparator's guard, its input terms: +1 while Σ gᵢ·uᵢ > 0, else −1.
 #[derive(Debug, Clone, PartialEq)]
-pub struct Comparator {
-    pub inputs: Vec<Term>,
-    /// Index among the program's switches (its mode slot).
-    pub slot: u32,
-}
+pub struct Comparator(pub Vec<Term>);
 
-impl Component for Comparator {
+impl Decides for Comparator {
+    const REMEMBERS: bool = false;
     fn inputs(&self) -> Vec<Term> {
-        self.inputs.clone()
+        self.0.clone()
     }
     fn inputs_mut(&mut self) -> Vec<&mut Term> {
-        self.inputs.iter_mut().collect()
-    }
-    /// Its output is a logic level, never an amplifier's.
-    fn can_overload(&self) -> bool {
-        false
-    }
-    fn lower(&mut self, signal: u32, l: &mut Lowering) {
-        self.slot = l.switch(signal, Box::new(Sign(self.inputs.clone())));
-    }
-    fn value(&self, at: &At) -> f64 {
-        at.sw[self.slot as usize]
-    }
-    fn inline(&self) -> bool {
-        true
-    }
-    fn layout(&self, w: &mut Walk) {
-        w.shape(self.slot);
-    }
-    fn emit(&self, e: &mut Emitter, _: usize) -> Value {
-        e.switch(self.slot)
+        self.0.iter_mut().collect()
     }
 }
 
-/// The comparator's guard: +1 while Σ gᵢ·uᵢ > 0, else −1.
-#[derive(Debug, Clone, PartialEq)]
-struct Sign(Vec<Term>);
-
-impl Guard for Sign {
+impl Guard for Comparator {
     fn decide(&self, v: &[f64], _: f64) -> f64 {
         if sum(&self.0, v) > 0.0 {
             1.0
@@ -80,5 +55,5 @@ impl Guard for Sign {
 fn build(ctx: &mut Ctx) -> Option<Box<dyn Component>> {
     ctx.keys(&["input", "inputs", "description"]);
     let inputs = ctx.inputs(1);
-    (!inputs.is_empty()).then(|| Box::new(Comparator { inputs, slot: 0 }) as Box<dyn Component>)
+    (!inputs.is_empty()).then(|| Switched::boxed(Comparator(inputs)))
 }

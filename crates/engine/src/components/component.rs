@@ -193,6 +193,59 @@ pub trait Guard: Debug + Send + Sync + GuardObject {
     fn emit(&self, e: &mut Emitter, now: Value) -> Value;
 }
 
+/// A guard whose switch is its block's output (a comparator, relay, gate or flip-flop): the
+/// inputs it decides from, and whether it remembers (its output then does not follow its
+/// inputs at the same instant, so a loop through it is not algebraic).
+pub trait Decides: Guard + Clone + 'static {
+    const REMEMBERS: bool;
+    fn inputs(&self) -> Vec<Term>;
+    fn inputs_mut(&mut self) -> Vec<&mut Term>;
+}
+
+/// The block of a [`Decides`] guard: its output is the switch the guard decides, a logic level
+/// (±1, never an amplifier's), read from the switches at `slot`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Switched<G> {
+    pub guard: G,
+    pub slot: u32,
+}
+
+impl<G: Decides> Switched<G> {
+    pub fn boxed(guard: G) -> Box<dyn Component> {
+        Box::new(Switched { guard, slot: 0 })
+    }
+}
+
+impl<G: Decides> Component for Switched<G> {
+    fn inputs(&self) -> Vec<Term> {
+        self.guard.inputs()
+    }
+    fn inputs_mut(&mut self) -> Vec<&mut Term> {
+        self.guard.inputs_mut()
+    }
+    fn feeds_through(&self) -> bool {
+        !G::REMEMBERS
+    }
+    fn can_overload(&self) -> bool {
+        false
+    }
+    fn lower(&mut self, signal: u32, l: &mut Lowering) {
+        self.slot = l.switch(signal, Box::new(self.guard.clone()));
+    }
+    fn value(&self, at: &At) -> f64 {
+        at.sw[self.slot as usize]
+    }
+    fn inline(&self) -> bool {
+        true
+    }
+    fn layout(&self, w: &mut Walk) {
+        w.shape(self.slot);
+    }
+    fn emit(&self, e: &mut Emitter, _: usize) -> Value {
+        e.switch(self.slot)
+    }
+}
+
 /// Guards cloned behind a box, and told apart for the shape.
 pub trait GuardObject {
     fn clone_box(&self) -> Box<dyn Guard>;

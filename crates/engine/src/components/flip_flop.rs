@@ -8,7 +8,7 @@
 //! latch: {kind: flip_flop, set: hit_floor, reset: button}
 //! ```
 
-use super::component::{At, Component, Guard, Kind, Look, Lowering};
+use super::component::{Component, Decides, Guard, Kind, Look, Switched};
 use crate::build::Ctx;
 use crate::jit::{emitter::Emitter, walk::Walk};
 use crate::signal::Term;
@@ -27,42 +27,19 @@ pub struct FlipFlop {
     pub set: Term,
     pub reset: Term,
     pub initial: f64,
-    /// Index among the program's switches.
-    pub slot: u32,
 }
 
-impl Component for FlipFlop {
+impl Decides for FlipFlop {
+    /// It remembers.
+    const REMEMBERS: bool = true;
     fn inputs(&self) -> Vec<Term> {
         vec![self.set, self.reset]
     }
     fn inputs_mut(&mut self) -> Vec<&mut Term> {
         vec![&mut self.set, &mut self.reset]
     }
-    /// It remembers.
-    fn feeds_through(&self) -> bool {
-        false
-    }
-    fn can_overload(&self) -> bool {
-        false
-    }
-    fn lower(&mut self, signal: u32, l: &mut Lowering) {
-        self.slot = l.switch(signal, Box::new(self.clone()));
-    }
-    fn value(&self, at: &At) -> f64 {
-        at.sw[self.slot as usize]
-    }
-    fn inline(&self) -> bool {
-        true
-    }
-    fn layout(&self, w: &mut Walk) {
-        w.shape(self.slot);
-    }
-    fn emit(&self, e: &mut Emitter, _: usize) -> Value {
-        e.switch(self.slot)
-    }
 }
 
-/// The flip-flop decides its own switch.
 impl Guard for FlipFlop {
     fn decide(&self, v: &[f64], now: f64) -> f64 {
         decide(self.set.read(v), self.reset.read(v), now)
@@ -108,5 +85,5 @@ fn build(ctx: &mut Ctx) -> Option<Box<dyn Component>> {
         ctx.error(at.as_ref(), format!("a flip-flop starts at +1 or −1, not {initial}"), None);
         return None;
     }
-    Some(Box::new(FlipFlop { set: set?, reset: reset?, initial, slot: 0 }))
+    Some(Switched::boxed(FlipFlop { set: set?, reset: reset?, initial }))
 }

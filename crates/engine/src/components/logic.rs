@@ -11,7 +11,7 @@
 //! both: {kind: and, inputs: [above, rising]}
 //! ```
 
-use super::component::{At, Component, Guard, Kind, Look, Lowering, INPUT};
+use super::component::{Component, Decides, Guard, Kind, Look, Switched, INPUT};
 use crate::build::Ctx;
 use crate::jit::{emitter::Emitter, walk::Walk};
 use crate::signal::Term;
@@ -52,39 +52,18 @@ pub enum Gate {
 pub struct Logic {
     pub gate: Gate,
     pub inputs: Vec<Term>,
-    /// Index among the program's switches.
-    pub slot: u32,
 }
 
-impl Component for Logic {
+impl Decides for Logic {
+    const REMEMBERS: bool = false;
     fn inputs(&self) -> Vec<Term> {
         self.inputs.clone()
     }
     fn inputs_mut(&mut self) -> Vec<&mut Term> {
         self.inputs.iter_mut().collect()
     }
-    /// Its output is a logic level.
-    fn can_overload(&self) -> bool {
-        false
-    }
-    fn lower(&mut self, signal: u32, l: &mut Lowering) {
-        self.slot = l.switch(signal, Box::new(self.clone()));
-    }
-    fn value(&self, at: &At) -> f64 {
-        at.sw[self.slot as usize]
-    }
-    fn inline(&self) -> bool {
-        true
-    }
-    fn layout(&self, w: &mut Walk) {
-        w.shape(self.slot);
-    }
-    fn emit(&self, e: &mut Emitter, _: usize) -> Value {
-        e.switch(self.slot)
-    }
 }
 
-/// The gate decides its own switch.
 impl Guard for Logic {
     fn decide(&self, v: &[f64], _: f64) -> f64 {
         decide(self.gate, &self.inputs, v)
@@ -135,5 +114,5 @@ fn build(ctx: &mut Ctx, gate: Gate) -> Option<Box<dyn Component>> {
         ctx.error(None, format!("a `not` has one input, not {}", inputs.len()), None);
         return None;
     }
-    (!inputs.is_empty()).then(|| Box::new(Logic { gate, inputs, slot: 0 }) as Box<dyn Component>)
+    (!inputs.is_empty()).then(|| Switched::boxed(Logic { gate, inputs }))
 }

@@ -35,7 +35,8 @@ pub mod track_hold;
 
 pub use crate::signal::{sum, Term};
 pub use component::{
-    shorten, At, Component, Guard, GuardObject, Hold, Kind, Look, Lowering, Object, Positive, Range, INPUT,
+    shorten, At, Component, Decides, Guard, GuardObject, Hold, Kind, Look, Lowering, Object, Positive, Range, Switched,
+    INPUT,
 };
 pub use function::Function;
 pub use integrator::Integrator;

@@ -7,7 +7,7 @@
 //! The conditional decision mechanism of the course-keeping autopilot is one: start the gear
 //! when |δ_order − δ| exceeds 1°, stop it when within 0.05°.
 
-use super::component::{At, Component, Guard, Kind, Look, Lowering, INPUT};
+use super::component::{Component, Decides, Guard, Kind, Look, Switched, INPUT};
 use crate::build::Ctx;
 use crate::jit::{emitter::Emitter, walk::Walk};
 use crate::signal::{sum, Term};
@@ -27,42 +27,19 @@ pub struct Relay {
     pub inputs: Vec<Term>,
     pub on: f64,
     pub off: f64,
-    /// Index among the program's switches.
-    pub slot: u32,
 }
 
-impl Component for Relay {
+impl Decides for Relay {
+    /// It remembers: its output follows the input only through its mode.
+    const REMEMBERS: bool = true;
     fn inputs(&self) -> Vec<Term> {
         self.inputs.clone()
     }
     fn inputs_mut(&mut self) -> Vec<&mut Term> {
         self.inputs.iter_mut().collect()
     }
-    /// It remembers: its output follows the input only through its mode.
-    fn feeds_through(&self) -> bool {
-        false
-    }
-    fn can_overload(&self) -> bool {
-        false
-    }
-    fn lower(&mut self, signal: u32, l: &mut Lowering) {
-        self.slot = l.switch(signal, Box::new(self.clone()));
-    }
-    fn value(&self, at: &At) -> f64 {
-        at.sw[self.slot as usize]
-    }
-    fn inline(&self) -> bool {
-        true
-    }
-    fn layout(&self, w: &mut Walk) {
-        w.shape(self.slot);
-    }
-    fn emit(&self, e: &mut Emitter, _: usize) -> Value {
-        e.switch(self.slot)
-    }
 }
 
-/// The relay decides its own switch.
 impl Guard for Relay {
     fn decide(&self, v: &[f64], now: f64) -> f64 {
         decide(sum(&self.inputs, v), self.on, self.off, now)
@@ -108,5 +85,5 @@ fn build(ctx: &mut Ctx) -> Option<Box<dyn Component>> {
         );
         return None;
     }
-    (!inputs.is_empty()).then(|| Box::new(Relay { inputs, on, off, slot: 0 }) as Box<dyn Component>)
+    (!inputs.is_empty()).then(|| Switched::boxed(Relay { inputs, on, off }))
 }
