@@ -9,6 +9,7 @@ mod colour;
 mod course;
 mod format;
 mod found;
+mod jacobian;
 mod oscillator;
 mod pots;
 mod rig;

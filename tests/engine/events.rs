@@ -186,3 +186,19 @@ fn a_track_hold_released_by_a_comparator_holds_the_value_at_the_located_instant(
         }
     }
 }
+
+/// At dt = 0.5 ms the rudder rate, resting at nought, is interpolated across the step in which
+/// the spool leaves the dead band by a cubic that dips 10⁻²⁵ below nought just after the step's
+/// start: a crossing of the rate's comparator that RK4's own solution never makes. It is
+/// sought again on RK4's solution, so the step does not chatter (it did: 64 phantom changes,
+/// then the step finished unlocated) and the valve's comparator turns where the spool leaves
+/// the band, at 1/30 s (z = 0.05 at ż = 1.5/s).
+#[test]
+fn a_crossing_only_the_interpolant_makes_is_no_change() {
+    let patch = Patch::load(&crate::support::patches().join("fig4-baseline.yaml")).unwrap();
+    let m = Machine::build(&patch, &BuildOptions::default()).unwrap();
+    let run = m.run(&RunConfig { t_end: 0.04, dt: 5e-4, sample: 0.01, ..RunConfig::default() }).unwrap();
+    assert_eq!(run.chattered, None);
+    let valve = run.events.iter().find(|e| e.component == "cmp_z").expect("the valve opens");
+    assert!((valve.t - 1.0 / 30.0).abs() < 1e-9, "{}", valve.t);
+}

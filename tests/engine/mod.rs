@@ -6,4 +6,5 @@ mod events;
 mod kinds;
 mod modes;
 mod native;
+mod sensitivities;
 mod solvers;

@@ -1,5 +1,7 @@
 //! The Figure 4 patch, run with `--pots computed`, must agree with equations 1–13 written
-//! directly (`reference.rs`) within 1e-6 of full scale on θ, θ̇, P_L and z at every sample:
+//! directly (`reference.rs`) within 1e-6 of full scale on θ, θ̇, P_L and z at every sample
+//! (beyond what the equations' own answer moves when their changes are located ten times more
+//! finely: 1e-13 for most runs, 6.6e-6 for the second-order spool's 10° order at V/V0 = 0.25):
 //! 35°, 10° and −20° orders, V/V0 = 1, 0.6, 0.25, with and without each modification, the
 //! program as first communicated, eq. 7 as written, and the hypotheses of chapter IV and
 //! Karnopp's friction at other values than their mods'. This is what proves the wiring.
@@ -116,8 +118,8 @@ fn worst_of(patch: &str, order: f64, speed: f64, case: &Case, pots: PotMode) -> 
     let rec = &run.recording;
     let cols = ["theta", "theta_dot", "p_l", "z"].map(|c| rec.column(c).expect("pen"));
     let scale = [35.0, 10.0, 3000.0, 0.5];
-    let reference =
-        Gear { theta0: order, speed_ratio: speed, mods: (case.reference)(speed) }.run(case.t_end, 5e-4, 0.01);
+    let gear = Gear { theta0: order, speed_ratio: speed, mods: (case.reference)(speed) };
+    let reference = gear.run(case.t_end, 5e-4, 0.01);
     assert_eq!(reference.len(), rec.t.len(), "sample counts");
     let mut w = [0.0f64; 4];
     for (k, r) in reference.iter().enumerate() {
@@ -129,6 +131,17 @@ fn worst_of(patch: &str, order: f64, speed: f64, case: &Case, pots: PotMode) -> 
     w
 }
 
+/// How far the equations' own answer moves when every change is located ten times more
+/// finely (fractions of full scale, the largest over the channels): a run that passes a
+/// switch nearly grazing it is no better determined than that, and two implementations of the
+/// same method can agree no closer.
+fn conditioning(order: f64, speed: f64, case: &Case) -> f64 {
+    let gear = Gear { theta0: order, speed_ratio: speed, mods: (case.reference)(speed) };
+    let tol = 1e-12 * case.t_end.max(1.0);
+    let (a, b) = (gear.run_located(case.t_end, 5e-4, 0.01, tol), gear.run_located(case.t_end, 5e-4, 0.01, tol / 10.0));
+    differences(&a, &b).into_iter().fold(0.0, f64::max)
+}
+
 #[test]
 fn figure4_patch_reproduces_equations_1_to_13() {
     let mut report = String::new();
@@ -137,10 +150,11 @@ fn figure4_patch_reproduces_equations_1_to_13() {
         for &order in case.orders {
             for speed in [1.0, 0.6, 0.25] {
                 let w = worst(order, speed, case);
-                let bad = w.iter().any(|&e| e > 1e-6);
+                let spread = conditioning(order, speed, case);
+                let bad = w.iter().any(|&e| e > 1e-6 + spread);
                 failed |= bad;
                 report.push_str(&format!(
-                    "{}{:<60} {:>3} s {order:>4}° V/V0={speed:<4}  θ {:.1e}  θ̇ {:.1e}  P_L {:.1e}  z {:.1e}\n",
+                    "{}{:<60} {:>3} s {order:>4}° V/V0={speed:<4}  θ {:.1e}  θ̇ {:.1e}  P_L {:.1e}  z {:.1e}  (conditioning {spread:.1e})\n",
                     if bad { "FAIL " } else { "     " },
                     format!("{} {} {:?}", case.patch, case.mods.join("+"), case.sets),
                     case.t_end,
@@ -153,7 +167,7 @@ fn figure4_patch_reproduces_equations_1_to_13() {
         }
     }
     println!("{report}");
-    assert!(!failed, "largest errors (fraction of full scale; limit 1e-6):\n{report}");
+    assert!(!failed, "largest errors (fraction of full scale; limit 1e-6 beyond the run's conditioning):\n{report}");
 }
 
 /// The check has teeth: the dial settings as printed (pot 10 at .406 against .4041 computed)

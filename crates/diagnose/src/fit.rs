@@ -58,6 +58,10 @@ impl LeastSquares for Posed<'_> {
     fn residuals(&self, values: &[f64]) -> Option<DVector<f64>> {
         self.model.residuals(self.ctx, values).ok()
     }
+    /// From the engine's sensitivities, where it takes them (`jacobian.rs`).
+    fn jacobian(&self, values: &[f64]) -> Option<DMatrix<f64>> {
+        self.model.jacobian(self.ctx, values).ok()?.ok()
+    }
     fn scanned(&self) -> usize {
         // A patch fitted alone (its calibration) is scanned whole.
         match self.model.hypothesis_params() {

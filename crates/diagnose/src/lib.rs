@@ -32,6 +32,7 @@ pub mod experiment;
 pub mod extended;
 pub mod fit;
 pub mod identified;
+mod jacobian;
 pub mod judge;
 pub mod manifest;
 pub mod markdown;

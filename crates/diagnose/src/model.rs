@@ -268,7 +268,7 @@ impl Model {
     /// The settings the physical parameters make for run `run` (the calibration's shared
     /// values and that run's own), the lags (channel or all → τ), and the physical parameters'
     /// bits (the cache's key).
-    fn split(&self, values: &[f64], run: Option<&str>) -> Split {
+    pub(crate) fn split(&self, values: &[f64], run: Option<&str>) -> Split {
         let (mut set, mut lags, mut key) = (Vec::new(), Vec::new(), Vec::new());
         let hyp = self.hypotheses.iter().flat_map(|h| h.params.iter().map(move |p| (h.as_ref(), p)));
         for ((h, p), v) in hyp.zip(values) {
@@ -308,7 +308,7 @@ impl Model {
     }
 
     /// Whether a lag acts on this model's reading (it then reads between the instants too).
-    fn lagged(&self) -> bool {
+    pub(crate) fn lagged(&self) -> bool {
         self.hypotheses.iter().any(|h| h.is_measurement())
     }
 
@@ -323,28 +323,41 @@ impl Model {
         lagged: bool,
         run: &str,
     ) -> Result<Simulated, SimError> {
+        let (m, cfg, at) = self.set_up(inputs, settings, instants, lagged, run)?;
+        let r = m.run(&cfg).map_err(|e| fail(run, e.to_string()))?;
+        check(&r, &cfg, run)?;
+        Ok(Simulated::new(&r.recording, Arc::clone(cfg.instants.as_ref().expect("set")), at, !r.overloads.is_empty()))
+    }
+
+    /// The machine set for one run (its inputs, the settings), and how it is run to be read at
+    /// `instants` (`lagged`: between them too, where each recorded one stands in them).
+    pub(crate) fn set_up(
+        &self,
+        inputs: &[(String, InputValue)],
+        settings: &[(String, InputValue)],
+        instants: &[f64],
+        lagged: bool,
+        run: &str,
+    ) -> Result<(Machine, RunConfig, Option<Vec<usize>>), SimError> {
         let mut m = self.machine.clone();
-        let fail = |message: String| SimError::Run { run: run.to_string(), message };
         let all = inputs.iter().chain(settings).map(|(n, v)| (n.as_str(), v.clone()));
-        m.set_many(all).map_err(|d| fail(d.to_string()))?;
+        m.set_many(all).map_err(|d| fail(run, d.to_string()))?;
         let (t, at) = reading::instants(instants, lagged);
         let t_end = t.last().copied().filter(|t| *t > 0.0).unwrap_or(self.dt);
         let cfg = RunConfig {
             t_end,
             dt: self.dt.min(t_end),
             method: self.method,
-            instants: Some(Arc::clone(&t)),
+            instants: Some(t),
             knots: at.is_some(),
             ..RunConfig::default()
         };
-        let r = m.run(&cfg).map_err(|e| fail(e.to_string()))?;
-        if let Some(d) = &r.diverged {
-            return Err(fail(format!("the simulation diverged at t = {:.3} s ({})", d.t, d.component)));
-        }
-        if r.recording.t.len() != t.len() {
-            return Err(fail(format!("the run stopped at t = {:.3} s, before the last recorded instant", r.simulated)));
-        }
-        Ok(Simulated::new(&r.recording, t, at, !r.overloads.is_empty()))
+        Ok((m, cfg, at))
+    }
+
+    /// Counts `n` simulations of one run.
+    pub(crate) fn counted(&self, n: usize) {
+        self.count.fetch_add(n, Ordering::Relaxed);
     }
 
     /// Simulates every run (in parallel) and reads the recorded channels at the measured
@@ -378,13 +391,31 @@ impl Model {
     }
 }
 
+fn fail(run: &str, message: String) -> SimError {
+    SimError::Run { run: run.to_string(), message }
+}
+
+/// A run that diverged or stopped short of the last recorded instant is an error.
+pub(crate) fn check(r: &patchboard_engine::Run, cfg: &RunConfig, run: &str) -> Result<(), SimError> {
+    if let Some(d) = &r.diverged {
+        return Err(fail(run, format!("the simulation diverged at t = {:.3} s ({})", d.t, d.component)));
+    }
+    if r.recording.t.len() != cfg.instants.as_ref().map_or(0, |t| t.len()) {
+        return Err(fail(
+            run,
+            format!("the run stopped at t = {:.3} s, before the last recorded instant", r.simulated),
+        ));
+    }
+    Ok(())
+}
+
 /// The lags (τ) that act on channel `c`: those on every channel and those on it.
 fn lags_on(lags: &[(Option<String>, f64)], c: &str) -> Vec<f64> {
     lags.iter().filter(|(on, _)| on.as_deref().is_none_or(|o| o == c)).map(|(_, tau)| *tau).collect()
 }
 
 /// What a parameter vector does: settings of the machine, lags on the recording, the key.
-type Split = (Vec<(String, InputValue)>, Vec<(Option<String>, f64)>, Vec<u64>);
+pub(crate) type Split = (Vec<(String, InputValue)>, Vec<(Option<String>, f64)>, Vec<u64>);
 
 /// A model's identity for the cache: its hypotheses in order (a pot or lag hypothesis adds
 /// no structure, but its parameter is a setting and belongs to the key all the same).

@@ -180,15 +180,34 @@ pub type Scales = BTreeMap<String, f64>;
 
 /// The residuals of `pred` against `runs`, with the nuisances solved.
 pub fn residuals(runs: &[Measured], pred: &[Prediction], scales: &Scales, nuis: Nuisances) -> Residuals {
-    let mut parts: Vec<(usize, String, Vec<f64>, Vec<f64>)> = Vec::new(); // (run, channel, residual, time)
+    solve(parts(runs, pred, scales, |m, s| m - s), scales, nuis)
+}
+
+/// How the residuals move with a parameter whose predictions move by `dpred` (per run, per
+/// channel, physical units per unit): the nuisances are solved in closed form, linearly in
+/// the residuals, so their column of the Jacobian is the same solution of −`dpred`.
+pub fn tangent(runs: &[Measured], dpred: &[Prediction], scales: &Scales, nuis: Nuisances) -> Vec<f64> {
+    solve(parts(runs, dpred, scales, |_, d| -d), scales, nuis).flat()
+}
+
+/// (run, channel, `e(recorded, predicted)` in full scales, time) for every channel recorded
+/// and predicted.
+type Parts = Vec<(usize, String, Vec<f64>, Vec<f64>)>;
+
+fn parts(runs: &[Measured], pred: &[Prediction], scales: &Scales, e: impl Fn(f64, f64) -> f64) -> Parts {
+    let mut parts = Vec::new();
     for (i, (r, p)) in runs.iter().zip(pred).enumerate() {
         for (c, m) in &r.channels {
             let Some(s) = p.get(c) else { continue };
             let fs = scales.get(c).copied().unwrap_or(1.0);
-            let e: Vec<f64> = m.iter().zip(s).map(|(m, s)| (m - s) / fs).collect();
-            parts.push((i, c.clone(), e, r.t.clone()));
+            parts.push((i, c.clone(), m.iter().zip(s).map(|(m, s)| e(*m, *s) / fs).collect(), r.t.clone()));
         }
     }
+    parts
+}
+
+/// The nuisances solved from `parts` and taken out of them.
+fn solve(mut parts: Parts, scales: &Scales, nuis: Nuisances) -> Residuals {
     let mut found = Found::default();
     let mut k = 0;
     match nuis.offsets {

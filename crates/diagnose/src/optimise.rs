@@ -2,7 +2,11 @@
 //! by a coarse scan of the box (which includes the neutral point) and then Levenberg–Marquardt
 //! in box-normalised coordinates with forward differences of 1 % of the box. The cost of a
 //! simulated model is not smooth (stiction and dead bands switch), hence the scan first and
-//! the wide difference step. Nothing here knows of models or recordings: `fit.rs` poses a
+//! the wide difference step. The Jacobian returned at the optimum, which the intervals and
+//! the linearised hold-outs read, is the problem's exact one where it has one: there a slope
+//! is wanted, not a chord. (Levenberg–Marquardt on exact Jacobians was measured: the same
+//! verdicts and values on the benchmark's sets, at 1.5 times the simulations — a direction of
+//! the engine's sensitivities costs about what a run does.) Nothing here knows of models or recordings: `fit.rs` poses a
 //! model as a [`LeastSquares`] problem, and the tests pose analytic ones.
 
 use levenberg_marquardt::{LeastSquaresProblem, LevenbergMarquardt};
@@ -21,6 +25,11 @@ pub trait LeastSquares: Sync {
     /// only throw off its calibrated values. All of them unless said.
     fn scanned(&self) -> usize {
         self.bounds().len()
+    }
+    /// The Jacobian of the residuals at `values` (physical units, one column per parameter)
+    /// when the problem has it exactly; `None` (the default): the optimiser takes differences.
+    fn jacobian(&self, _values: &[f64]) -> Option<DMatrix<f64>> {
+        None
     }
 }
 
@@ -59,7 +68,17 @@ impl<P: LeastSquares> Boxed<'_, P> {
         self.problem.residuals(&self.values(u))
     }
 
-    fn jacobian_at(&self, u: &DVector<f64>, r0: &DVector<f64>) -> Option<DMatrix<f64>> {
+    /// The Jacobian at `u` in box coordinates: `exact`, the problem's own where it has one,
+    /// else (and for every step of Levenberg–Marquardt) forward differences of 1 % of the box.
+    fn jacobian_at(&self, u: &DVector<f64>, r0: &DVector<f64>, exact: bool) -> Option<DMatrix<f64>> {
+        let own = || self.problem.jacobian(&self.values(u)).filter(|j| j.shape() == (r0.len(), u.len()));
+        if let Some(mut j) = exact.then(own).flatten() {
+            // ∂r/∂u = ∂r/∂p · (hi − lo).
+            for (c, (lo, hi)) in self.bounds.iter().enumerate() {
+                j.column_mut(c).scale_mut(hi - lo);
+            }
+            return Some(j);
+        }
         let n = u.len();
         let cols: Vec<Option<DVector<f64>>> = (0..n)
             .into_par_iter()
@@ -131,7 +150,7 @@ impl<P: LeastSquares> LeastSquaresProblem<f64, Dyn, Dyn> for Boxed<'_, P> {
     }
 
     fn jacobian(&self) -> Option<DMatrix<f64>> {
-        self.jacobian_at(&self.u, self.r.as_ref()?)
+        self.jacobian_at(&self.u, self.r.as_ref()?, false)
     }
 }
 
@@ -159,7 +178,7 @@ pub fn minimise<P: LeastSquares>(
     let (b, _) = LevenbergMarquardt::new().with_patience(patience).with_stepbound(0.5).minimize(b);
     let values = b.values(&b.u);
     // Back to physical units: ∂r/∂p = ∂r/∂u / (hi − lo).
-    let jacobian = b.r.as_ref().and_then(|r| b.jacobian_at(&b.u, r)).map(|mut j| {
+    let jacobian = b.r.as_ref().and_then(|r| b.jacobian_at(&b.u, r, true)).map(|mut j| {
         for (c, (lo, hi)) in b.bounds.iter().enumerate() {
             j.column_mut(c).scale_mut(1.0 / (hi - lo));
         }

@@ -437,7 +437,7 @@ pub(crate) fn lower(blocks: &[Box<dyn Component>], plan: &Plan, time_scale: f64)
     for (i, integ) in &mut states {
         integ.lower_modes(*i, &mut l);
     }
-    let Lowering { guards, holds, held_len, ranges, mut breaks } = l;
+    let Lowering { guards, holds, holders, held_len, ranges, mut breaks } = l;
     // A delayed jump arrives τ after the jump; the delayed start arrives at τ.
     let jumps = breaks.clone();
     for h in &holds {
@@ -454,6 +454,7 @@ pub(crate) fn lower(blocks: &[Box<dyn Component>], plan: &Plan, time_scale: f64)
         states,
         guards,
         holds,
+        holders,
         held_len,
         ranges,
         instant_work,

@@ -38,6 +38,8 @@ pub struct Program {
     /// Per switch slot: the signal of its block and what decides it.
     pub(crate) guards: Vec<(u32, Box<dyn Guard>)>,
     pub(crate) holds: Vec<Hold>,
+    /// The signal of each hold's block.
+    pub(crate) holders: Vec<u32>,
     /// How many numbers the holds keep (a delay keeps several).
     pub(crate) held_len: usize,
     /// Input ranges watched by the lamps.

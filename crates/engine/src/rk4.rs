@@ -9,15 +9,41 @@
 //! step at every switch.
 
 use crate::config::RunError;
+use crate::program::{Modes, Program};
 use crate::sim::{Landings, RunInProgress};
-use crate::solver::hermite;
+use crate::solver::{hermite, Work};
+use crate::tangent::Tangents;
 
 /// Mode changes located within one grid step before the rest of it is taken as the machine
 /// would at its step rate (a chattering patch).
 const MAX_EVENTS_PER_STEP: usize = 64;
 
-/// Returns the time reached (machine time) and whether the run halted.
-pub(crate) fn run(sim: &mut RunInProgress) -> Result<(f64, bool), RunError> {
+/// One RK4 step; `staged`: with its stages left in `w.k` (for the tangents), else natively
+/// whole when there is native code.
+#[inline]
+#[allow(clippy::too_many_arguments)]
+fn step(
+    p: &Program,
+    staged: bool,
+    t: f64,
+    h: f64,
+    x0: &[f64],
+    x1: &mut [f64],
+    w: &mut Work,
+    modes: &Modes,
+    held: &[f64],
+) {
+    if staged {
+        crate::solver::rk4_step(p, t, h, x0, x1, w, modes, held);
+    } else {
+        p.rk4_step(t, h, x0, x1, w, modes, held);
+    }
+}
+
+/// Returns the time reached (machine time) and whether the run halted. With `tangents`, they
+/// are stepped through each step and jump at each located mode change.
+pub(crate) fn run(sim: &mut RunInProgress, mut tangents: Option<&mut Tangents>) -> Result<(f64, bool), RunError> {
+    let staged = tangents.is_some();
     let p = sim.p;
     let beta = sim.beta();
     let (h0, t_end) = (sim.cfg.dt * beta, sim.t_end());
@@ -47,7 +73,7 @@ pub(crate) fn run(sim: &mut RunInProgress) -> Result<(f64, bool), RunError> {
         // The step's start: x0 and, in w.k[0] until the step is done, its rates f0.
         x0.copy_from_slice(&sim.x);
         sim.prepare(t, h);
-        p.rk4_step(t, h, &x0, &mut x1, &mut sim.w, &sim.modes, &sim.held);
+        step(p, staged, t, h, &x0, &mut x1, &mut sim.w, &sim.modes, &sim.held);
         p.clamp(&mut x1);
         let (differs, mut within) = p.end(t1, t, &x1, &mut sim.w.v, &mut f1, &sim.modes, &sim.held, &mut live);
         let changes = check_modes && differs;
@@ -64,12 +90,33 @@ pub(crate) fn run(sim: &mut RunInProgress) -> Result<(f64, bool), RunError> {
                     lo = mid;
                 }
             }
-            let te = if hi >= 1.0 { t1 } else { t + hi * h };
+            let mut te = if hi >= 1.0 { t1 } else { t + hi * h };
             if te < t1 {
                 // Taken again by RK4 to the instant found: the stages are those of the shorter step.
-                p.rk4_step(t, te - t, &x0, &mut x1, &mut sim.w, &sim.modes, &sim.held);
+                step(p, staged, t, te - t, &x0, &mut x1, &mut sim.w, &sim.modes, &sim.held);
                 p.clamp(&mut x1);
-                within = p.end(te, t, &x1, &mut sim.w.v, &mut f1, &sim.modes, &sim.held, &mut live).1;
+                let (confirmed, w) = p.end(te, t, &x1, &mut sim.w.v, &mut f1, &sim.modes, &sim.held, &mut live);
+                within = w;
+                if !confirmed {
+                    // The interpolant crossed where the method's own solution does not (a cubic's
+                    // lobe below a state resting at nought): the instant is sought again on RK4's
+                    // solution itself, from there to the step's end, where it does call for them.
+                    let (mut lo, mut hi) = (hi, 1.0f64);
+                    while (hi - lo) * h > tol {
+                        let mid = 0.5 * (lo + hi);
+                        step(p, staged, t, mid * h, &x0, &mut x1, &mut sim.w, &sim.modes, &sim.held);
+                        p.clamp(&mut x1);
+                        if p.end(t + mid * h, t, &x1, &mut sim.w.v, &mut f1, &sim.modes, &sim.held, &mut live).0 {
+                            hi = mid;
+                        } else {
+                            lo = mid;
+                        }
+                    }
+                    te = if hi >= 1.0 { t1 } else { t + hi * h };
+                    step(p, staged, t, te - t, &x0, &mut x1, &mut sim.w, &sim.modes, &sim.held);
+                    p.clamp(&mut x1);
+                    within = p.end(te, t, &x1, &mut sim.w.v, &mut f1, &sim.modes, &sim.held, &mut live).1;
+                }
             }
             events_this_step += 1;
             if events_this_step > MAX_EVENTS_PER_STEP {
@@ -84,6 +131,9 @@ pub(crate) fn run(sim: &mut RunInProgress) -> Result<(f64, bool), RunError> {
         };
         sim.count_step(t_new, t_new - t)?;
         let hh = t_new - t;
+        if let Some(tan) = tangents.as_deref_mut() {
+            tan.step(p, t, hh, &x0, &sim.w.k, &x1, &f1, &sim.w.v, &sim.modes, &sim.held, event);
+        }
         let f0 = &sim.w.k[0];
         sim.tape.segment(p, &sim.modes, &sim.held, beta, t, t_new, &|theta, out| {
             hermite(hh, theta, &x0, f0, &x1, &f1, out)
@@ -92,11 +142,20 @@ pub(crate) fn run(sim: &mut RunInProgress) -> Result<(f64, bool), RunError> {
         let on_landing = !event && lands;
         // The end's rates are the next step's first stage unless a command jumps here.
         std::mem::swap(&mut sim.w.k[0], &mut f1);
+        let t_step = t;
         t = t_new;
         // With no modes at all there is nothing to settle: the instant is the common one.
         let settled = !event && (check_modes || p.mode_count() == 0);
         sim.within = within;
-        if sim.instant(t, on_landing, !on_landing, settled) || sim.diverged().is_some() {
+        let before = (staged && event).then(|| sim.modes.clone());
+        let halt = sim.instant(t, on_landing, !on_landing, settled);
+        if let Some(tan) = tangents.as_deref_mut() {
+            // The signals now were evaluated again on the pieces here after a change, else they
+            // are the step end's.
+            let piece = if event || on_landing { t } else { t_step };
+            tan.instant(p, t, piece, before.as_ref(), &sim.x, &sim.w.v, &sim.w.k[0], &sim.modes, &sim.held);
+        }
+        if halt || sim.diverged().is_some() {
             return Ok((t, true));
         }
         if on_landing {

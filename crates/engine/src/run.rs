@@ -34,7 +34,7 @@ impl Machine {
             return Ok(sim.finish(0.0, true));
         }
         let (t, halted) = match cfg.method {
-            Method::Rk4 => crate::rk4::run(&mut sim)?,
+            Method::Rk4 => crate::rk4::run(&mut sim, None)?,
             Method::Dopri => crate::dopri::run(&mut sim)?,
         };
         Ok(sim.finish(t, halted))

@@ -25,9 +25,24 @@ impl Schedule {
     /// The problem time of the next sample, if any is left.
     #[inline]
     fn due(&self) -> Option<f64> {
+        self.nth(self.index())
+    }
+
+    /// The problem time of sample `k` of the schedule, if it has one.
+    #[inline]
+    fn nth(&self, k: usize) -> Option<f64> {
         match self {
-            Schedule::Every { sample, next, last } => (next <= last).then(|| *next as f64 * sample),
-            Schedule::At { times, next } => times.get(*next).copied(),
+            Schedule::Every { sample, last, .. } => (k as u64 <= *last).then(|| k as f64 * sample),
+            Schedule::At { times, .. } => times.get(k).copied(),
+        }
+    }
+
+    /// The number of the next sample.
+    #[inline]
+    fn index(&self) -> usize {
+        match self {
+            Schedule::Every { next, .. } => *next as usize,
+            Schedule::At { next, .. } => *next,
         }
     }
 
@@ -87,7 +102,8 @@ impl Tape {
         }
     }
 
-    fn push(&mut self, ts: f64, v: &[f64]) {
+    /// Records a sample at problem time `ts` from the signals `v` (the next one due).
+    pub fn push(&mut self, ts: f64, v: &[f64]) {
         self.rec.t.push(ts);
         for (trace, s) in self.rec.traces.iter_mut().zip(&self.pens) {
             trace.push(v[*s as usize]);
@@ -120,6 +136,14 @@ impl Tape {
             self.push(ts, &sv);
             self.sv = sv;
         }
+    }
+
+    /// The samples due before machine time `t1` (problem time): those [`Tape::segment`] would
+    /// take inside a step that ends there. None is taken.
+    pub fn due_inside(&self, beta: f64, t1: f64) -> Vec<f64> {
+        let tol = self.tol * beta;
+        let first = self.schedule.index();
+        (first..).map_while(|k| self.schedule.nth(k).filter(|ts| ts * beta < t1 - tol)).collect()
     }
 
     /// Whether both sides of each discontinuity are kept.

@@ -301,6 +301,21 @@ impl Gear {
                         lo = mid;
                     }
                 }
+                if hi < 1.0 && self.branches_of::<X>(&self.rk4::<X>(&s, &k1, hi * h, &b), &b) == b {
+                    // The interpolant crossed where RK4's own solution does not: the change is
+                    // sought again on RK4's solution, from there to the step's end (as the
+                    // engine does).
+                    let mut lo = hi;
+                    hi = 1.0;
+                    while (hi - lo) * h > tol {
+                        let mid = 0.5 * (lo + hi);
+                        if self.branches_of::<X>(&self.rk4::<X>(&s, &k1, mid * h, &b), &b) != b {
+                            hi = mid;
+                        } else {
+                            lo = mid;
+                        }
+                    }
+                }
                 if hi >= 1.0 {
                     s = s1;
                     t = t_grid;

@@ -39,9 +39,9 @@ impl Component for Backlash {
     fn inputs_mut(&mut self) -> Vec<&mut Term> {
         vec![&mut self.input]
     }
-    fn lower(&mut self, _: u32, l: &mut Lowering) {
+    fn lower(&mut self, signal: u32, l: &mut Lowering) {
         self.slot = l.next_held();
-        l.hold(Hold::Backlash { input: self.input, half: self.half, slot: self.slot }, 1);
+        l.hold(signal, Hold::Backlash { input: self.input, half: self.half, slot: self.slot }, 1);
     }
     fn value(&self, at: &At) -> f64 {
         let u = self.input.read(at.v);

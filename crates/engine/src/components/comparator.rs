@@ -40,6 +40,9 @@ impl Guard for Comparator {
             -1.0
         }
     }
+    fn margin(&self, v: &[f64], _: f64) -> Option<f64> {
+        Some(sum(&self.0, v))
+    }
     fn layout(&self, w: &mut Walk) {
         w.terms(&self.0);
     }

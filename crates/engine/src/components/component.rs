@@ -186,6 +186,16 @@ pub trait Guard: Debug + Send + Sync + GuardObject {
         None
     }
 
+    /// The event function of the switch away from `now`: a number of the signals `v` that
+    /// passes through zero where [`Guard::decide`] turns (a comparator's sum, a relay's sum
+    /// less the threshold it would cross), from which a run's sensitivities take how the
+    /// instant of a switch moves with a parameter. `None` for a guard that turns only when
+    /// another switch does (a gate, a flip-flop): no derivative is taken across its switch
+    /// alone.
+    fn margin(&self, _v: &[f64], _now: f64) -> Option<f64> {
+        None
+    }
+
     /// The numbers [`Guard::emit`] reads, in its order, and the shape it depends on.
     fn layout(&self, w: &mut Walk);
 
@@ -297,6 +307,8 @@ pub struct Range {
 pub struct Lowering {
     pub(crate) guards: Vec<(u32, Box<dyn Guard>)>,
     pub(crate) holds: Vec<Hold>,
+    /// The signal of each hold's block.
+    pub(crate) holders: Vec<u32>,
     pub(crate) held_len: usize,
     pub(crate) ranges: Vec<Range>,
     pub(crate) breaks: Vec<f64>,
@@ -314,9 +326,10 @@ impl Lowering {
         self.held_len as u32
     }
 
-    /// A held value, taking `len` numbers from [`Lowering::next_held`].
-    pub fn hold(&mut self, hold: Hold, len: usize) {
+    /// A held value of block `signal`, taking `len` numbers from [`Lowering::next_held`].
+    pub fn hold(&mut self, signal: u32, hold: Hold, len: usize) {
         self.holds.push(hold);
+        self.holders.push(signal);
         self.held_len += len;
     }
 
@@ -346,6 +359,9 @@ impl Guard for Positive {
         } else {
             -1.0
         }
+    }
+    fn margin(&self, v: &[f64], _: f64) -> Option<f64> {
+        Some(self.0.read(v))
     }
     fn layout(&self, w: &mut Walk) {
         w.term(&self.0);

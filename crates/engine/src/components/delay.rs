@@ -46,9 +46,9 @@ impl Component for Delay {
     fn feeds_through(&self) -> bool {
         false
     }
-    fn lower(&mut self, _: u32, l: &mut Lowering) {
+    fn lower(&mut self, signal: u32, l: &mut Lowering) {
         self.slot = l.next_held();
-        l.hold(Hold::Delay { input: self.input, delay: self.delay, slot: self.slot }, HELD);
+        l.hold(signal, Hold::Delay { input: self.input, delay: self.delay, slot: self.slot }, HELD);
     }
     fn value(&self, at: &At) -> f64 {
         self.eval(at.tp, at.pp, at.held)

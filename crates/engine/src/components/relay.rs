@@ -44,6 +44,10 @@ impl Guard for Relay {
     fn decide(&self, v: &[f64], now: f64) -> f64 {
         decide(sum(&self.inputs, v), self.on, self.off, now)
     }
+    /// On, it turns off where the sum falls through `off`; off, on where it rises through `on`.
+    fn margin(&self, v: &[f64], now: f64) -> Option<f64> {
+        Some(sum(&self.inputs, v) - if now > 0.0 { self.off } else { self.on })
+    }
     fn layout(&self, w: &mut Walk) {
         w.terms(&self.inputs);
         w.push(self.on);

@@ -35,9 +35,9 @@ impl Component for SampleHold {
     fn feeds_through(&self) -> bool {
         false
     }
-    fn lower(&mut self, _: u32, l: &mut Lowering) {
+    fn lower(&mut self, signal: u32, l: &mut Lowering) {
         self.slot = l.next_held();
-        l.hold(Hold::Sample { input: self.input, period: self.period, slot: self.slot }, 1);
+        l.hold(signal, Hold::Sample { input: self.input, period: self.period, slot: self.slot }, 1);
     }
     fn value(&self, at: &At) -> f64 {
         at.held[self.slot as usize]

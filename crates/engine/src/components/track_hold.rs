@@ -39,7 +39,7 @@ impl Component for TrackHold {
     fn lower(&mut self, signal: u32, l: &mut Lowering) {
         self.slot = l.switch(signal, Box::new(Positive(self.control, None)));
         self.hold = l.next_held();
-        l.hold(Hold::Track { input: self.input, switch: self.slot, slot: self.hold }, 1);
+        l.hold(signal, Hold::Track { input: self.input, switch: self.slot, slot: self.hold }, 1);
     }
     fn value(&self, at: &At) -> f64 {
         if at.sw[self.slot as usize] > 0.0 {

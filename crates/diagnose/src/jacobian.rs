@@ -1,0 +1,122 @@
+//! The Jacobian of a model's residuals from the engine's sensitivities: each run simulated
+//! once with ∂pen/∂p stepped alongside (`Machine::run_sensitive`) for the parameters that act
+//! on it (the hypotheses', the shared calibration and the run's own states), read at the
+//! recorded instants, and taken through the nuisances the residuals solve (linear in them:
+//! `nuisance::tangent`). Exact where a difference of whole runs is not — across a switch whose
+//! instant moves, a difference of 1 % of a range reads a chord, not a slope.
+//!
+//! Where the engine takes no derivative (a lag on the reading, a patch that keeps values
+//! between instants, a switch without an event function, a parameter that moves a command's
+//! breakpoint) it is said why, and the caller takes differences of runs.
+
+use crate::catalogue::Effect;
+use crate::model::{check, Model, SimError};
+use crate::nuisance::Context;
+use crate::reading::{Prediction, Simulated};
+use nalgebra::DMatrix;
+use patchboard_engine::SensitivityError;
+use rayon::prelude::*;
+use std::sync::Arc;
+
+/// One run's predictions' derivatives: (parameter's column, ∂channel/∂p per channel), or why
+/// there are none.
+type RunColumns = Result<Vec<(usize, Prediction)>, String>;
+
+/// The Jacobian, or why the engine takes none.
+pub type Exact = Result<DMatrix<f64>, String>;
+
+impl Model {
+    /// ∂r/∂values (physical units, one row per residual of [`Model::residuals`]), or why the
+    /// engine takes no derivative along some parameter.
+    pub fn jacobian(&self, ctx: Context, values: &[f64]) -> Result<Exact, SimError> {
+        let values = self.complete(values);
+        let names = match self.inputs() {
+            Ok(n) => n,
+            Err(why) => return Ok(Err(why)),
+        };
+        let per_run: Vec<RunColumns> =
+            ctx.runs.par_iter().map(|r| self.run_columns(r, &values, &names)).collect::<Result<_, _>>()?;
+        let per_run = match per_run.into_iter().collect::<Result<Vec<_>, String>>() {
+            Ok(p) => p,
+            Err(why) => return Ok(Err(why)),
+        };
+        // Each direction costs about what a run does (its own evaluations at every stage): a
+        // run and its n directions count as 1 + n simulations of it, as n + 1 runs would.
+        self.counted(per_run.iter().map(|cols| 1 + cols.len()).sum());
+        let prior = self.prior_rows();
+        let mut cols = Vec::with_capacity(values.len());
+        for j in 0..values.len() {
+            let dpred: Vec<Prediction> = ctx
+                .runs
+                .iter()
+                .zip(&per_run)
+                .map(|(r, cols)| match cols.iter().find(|(c, _)| *c == j) {
+                    Some((_, d)) => d.clone(),
+                    None => r.channels.iter().map(|(c, m)| (c.clone(), vec![0.0; m.len()])).collect(),
+                })
+                .collect();
+            let mut col = crate::nuisance::tangent(ctx.runs, &dpred, ctx.scales, ctx.nuis);
+            col.extend(prior.iter().map(|(k, w)| if *k == j { ctx.sigma * w } else { 0.0 }));
+            cols.push(nalgebra::DVector::from_vec(col));
+        }
+        Ok(Ok(DMatrix::from_columns(&cols)))
+    }
+
+    /// The run input each parameter sets, with the run it is limited to; none when one acts
+    /// on the reading (a lag), where the engine has nothing to differentiate.
+    fn inputs(&self) -> Result<Vec<(String, Option<String>)>, String> {
+        let mut names = Vec::new();
+        for h in &self.hypotheses {
+            if matches!(h.effect, Effect::Lag(_)) {
+                return Err(format!("`{}` lags the reading, after the simulation", h.id));
+            }
+            names.extend(h.params.iter().map(|p| (p.input.clone(), None)));
+        }
+        names.extend(self.calibration().params.iter().map(|c| (c.param.input.clone(), c.run.clone())));
+        Ok(names)
+    }
+
+    /// Each prior's row: its parameter's column and ∂(residual)/∂v / σ = 1/sd.
+    fn prior_rows(&self) -> Vec<(usize, f64)> {
+        let k = self.hypothesis_params();
+        let cal = self.calibration().params.iter().enumerate();
+        cal.filter_map(|(i, c)| c.prior.map(|(_, sd)| (k + i, 1.0 / sd))).collect()
+    }
+
+    /// One run simulated with its sensitivities to the parameters that act on it, read at
+    /// its instants.
+    fn run_columns(
+        &self,
+        r: &crate::recordings::Measured,
+        values: &[f64],
+        names: &[(String, Option<String>)],
+    ) -> Result<RunColumns, SimError> {
+        let (settings, _, _) = self.split(values, Some(&r.name));
+        let acting: Vec<(usize, &str)> = names
+            .iter()
+            .enumerate()
+            .filter(|(_, (_, run))| run.as_deref().is_none_or(|run| run == r.name))
+            .map(|(j, (n, _))| (j, n.as_str()))
+            .collect();
+        let (m, cfg, _) = self.set_up(&r.inputs(), &settings, &r.t, false, &r.name)?;
+        let wrt: Vec<&str> = acting.iter().map(|(_, n)| *n).collect();
+        let s = match m.run_sensitive(&cfg, &wrt) {
+            Ok(s) => s,
+            Err(SensitivityError::Run(e)) => return Err(SimError::Run { run: r.name.clone(), message: e.to_string() }),
+            Err(e) => return Ok(Err(e.to_string())),
+        };
+        check(&s.run, &cfg, &r.name)?;
+        let t: Arc<[f64]> = Arc::clone(cfg.instants.as_ref().expect("set"));
+        let mut cols = Vec::with_capacity(acting.len());
+        for ((j, _), sens) in acting.iter().zip(&s.sensitivities) {
+            let rec = match &sens.recording {
+                Ok(rec) => rec,
+                Err(why) => return Ok(Err(format!("run `{}`, `{}`: {why}", r.name, sens.name))),
+            };
+            let read = Simulated::new(rec, Arc::clone(&t), None, false);
+            let pred = r.channels.keys().filter_map(|c| Some((c.clone(), read.read(c, &[])?))).collect();
+            cols.push((*j, pred));
+        }
+        Ok(Ok(cols))
+    }
+}

@@ -1,0 +1,43 @@
+//! What a Jacobian costs: the Figure 4 patch for 10 s of a 35° order (RK4, dt = 0.5 ms,
+//! recorded every 10 ms) with its sensitivities to four pots stepped alongside the run
+//! (`Machine::run_sensitive`), against the five runs that forward differences take (the run
+//! and one per pot), and against the run alone.
+
+use criterion::{criterion_group, criterion_main, Criterion};
+use patchboard_engine::{BuildOptions, Machine, RunConfig};
+use patchboard_patch::{InputValue, Patch};
+use std::hint::black_box;
+use std::path::Path;
+
+const POTS: [&str; 4] = ["pot1", "pot4", "pot7", "pot24"];
+
+fn bench(c: &mut Criterion) {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../patches/fig4-baseline.yaml");
+    let patch = Patch::load(&path).expect("the Figure 4 patch loads");
+    let m = Machine::build(&patch, &BuildOptions::default()).expect("it builds");
+    assert!(m.program().is_native(), "this host should run native code");
+    let cfg = RunConfig { t_end: 10.0, dt: 5e-4, sample: 0.01, ..RunConfig::default() };
+    let shifted: Vec<Machine> = POTS
+        .iter()
+        .map(|p| {
+            let mut q = m.clone();
+            q.set(p, InputValue::Number(q.number(p).unwrap() * (1.0 + 1e-6))).unwrap();
+            q
+        })
+        .collect();
+    let mut g = c.benchmark_group("fig4_jacobian_4_pots");
+    g.sample_size(10);
+    g.bench_function("run_alone", |b| b.iter(|| black_box(m.run(black_box(&cfg)).expect("runs"))));
+    g.bench_function("sensitivities", |b| b.iter(|| black_box(m.run_sensitive(black_box(&cfg), &POTS).expect("runs"))));
+    g.bench_function("forward_differences", |b| {
+        b.iter(|| {
+            let base = m.run(&cfg).expect("runs");
+            let cols: Vec<_> = shifted.iter().map(|q| q.run(&cfg).expect("runs")).collect();
+            black_box((base, cols))
+        })
+    });
+    g.finish();
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);

@@ -1,0 +1,467 @@
+//! Forward sensitivities: how every recorded pen of a run moves with a run input, a parameter
+//! or a pot dial, stepped alongside the run.
+//!
+//! For each direction (a name, and its step δ) the machine is set once more, at p + δ, and that
+//! program F_δ is evaluated beside the run's own F. The tangent s = ∂x/∂p is stepped by the
+//! derivative of the run's own RK4 step (internal differentiation): each stage's tangent is
+//! the quotient
+//!
+//! ```text
+//! k′ᵢ = [F_δ(tᵢ, xᵢ + δ·sᵢ) − F(tᵢ, xᵢ)] / δ,    sᵢ = s + cᵢ·h·k′ᵢ₋₁,
+//! s₁ = s + h/6·(k′₁ + 2k′₂ + 2k′₃ + k′₄)
+//! ```
+//!
+//! with every mode held as the run holds it: the difference quotient CVODES takes for a
+//! sensitivity right-hand side (Hindmarsh et al., ACM TOMS 31, 2005, §3.2), here along the
+//! tangent itself, so that the state moves by what p + δ would move it. The modes are the
+//! run's, so the tangent never straddles a switch; it is the derivative of the discrete
+//! solution the run records, to the quotient's ~1e-8. At a located mode change the instant
+//! τ of the switch moves with p; with g the guard's event function ([`Guard::margin`]) the
+//! tangent jumps by the saltation of hybrid systems (Hiskens & Pai, IEEE TCAS-I 47, 2000):
+//!
+//! ```text
+//! dτ = −(∇g·s⁻ + ∂g/∂p) / ġ,    s⁺ = s⁻ + (f⁻ − f⁺)·dτ
+//! ```
+//!
+//! A pen's sensitivity at a recorded instant is the same quotient of its signal, read from the
+//! step's interpolants of the state and of the tangent.
+//!
+//! [`Guard::margin`]: crate::components::Guard::margin
+
+use crate::config::RunConfig;
+use crate::machine::Machine;
+use crate::program::{Modes, Program};
+use crate::recorder::Recording;
+use crate::solver::hermite;
+use crate::tape::Tape;
+
+/// The tangent along one direction.
+struct Dir {
+    /// The program at p + δ.
+    p: Program,
+    delta: f64,
+    /// The tangent at the present instant and its rate there (the next step's first stage).
+    s: Vec<f64>,
+    ds: Vec<f64>,
+    /// At the end of the step just taken, before its instant.
+    s1: Vec<f64>,
+    ds1: Vec<f64>,
+    dk: [Vec<f64>; 3],
+    xt: Vec<f64>,
+    vt: Vec<f64>,
+    kt: Vec<f64>,
+    /// Its signals at the step's end.
+    ve: Vec<f64>,
+    dv: Vec<f64>,
+    tape: Tape,
+    /// How far past the located change just met (machine time) the tangent's rate is to be
+    /// taken; nought between changes.
+    lead: f64,
+    /// Why the derivative could not be taken, once it could not.
+    failed: Option<String>,
+}
+
+/// Which mode change an event was: a switch, or an integrator's stop (by state).
+#[derive(Clone, Copy)]
+enum Trigger {
+    Switch(usize),
+    Stop(usize),
+}
+
+/// Every direction's tangent through one run.
+pub(crate) struct Tangents {
+    dirs: Vec<Dir>,
+    /// The run's signals and rates at the end of the step just taken, under the modes held
+    /// through it, and the time the step began (its command pieces).
+    v_end: Vec<f64>,
+    f_end: Vec<f64>,
+    piece: f64,
+    /// Whether the step just taken ended where nothing changed (its end's evaluations stand).
+    settled: bool,
+    /// The grid step (machine time), the scale of the event's rate quotient.
+    h0: f64,
+    sx: Vec<f64>,
+    sv: Vec<f64>,
+    sdx: Vec<f64>,
+    x4: Vec<f64>,
+    f4: Vec<f64>,
+    /// Each switch's component id, for what is said.
+    switch_ids: Vec<String>,
+}
+
+/// The relative step of the difference quotients: √ε.
+const REL: f64 = 1.4901161193847656e-8;
+
+impl Tangents {
+    /// The tangents of `wrt` (each a name `Machine::set` takes and its value now) for a run of
+    /// `m` by `cfg`: a direction that cannot be set at p ± δ is an error; one whose p + δ moves
+    /// a command's breakpoint or the time scale has no derivative here (it is said why).
+    pub fn new(m: &Machine, cfg: &RunConfig, wrt: &[(String, f64)]) -> Result<Tangents, (String, String)> {
+        let p = &m.program;
+        let pens: Vec<_> = m.plan.pens.iter().map(|(pen, s)| (pen.clone(), *s)).collect();
+        let (n, sig) = (p.state_count(), p.signal_count());
+        let mut dirs = Vec::with_capacity(wrt.len());
+        for (name, value) in wrt {
+            let (q, delta) = stepped(m, name, *value)?;
+            let failed = if q.time_scale.to_bits() != p.time_scale.to_bits() {
+                Some("it changes the time scale".to_string())
+            } else if q.breaks != p.breaks {
+                Some("it moves the instant of a command's step or ramp (a breakpoint)".to_string())
+            } else {
+                None
+            };
+            let s = q.initial_state().iter().zip(p.initial_state()).map(|(a, b)| (a - b) / delta).collect();
+            dirs.push(Dir {
+                p: q,
+                delta,
+                s,
+                ds: vec![0.0; n],
+                s1: vec![0.0; n],
+                ds1: vec![0.0; n],
+                dk: std::array::from_fn(|_| vec![0.0; n]),
+                xt: vec![0.0; n],
+                vt: vec![0.0; sig],
+                ve: vec![0.0; sig],
+                kt: vec![0.0; n],
+                dv: vec![0.0; sig],
+                tape: Tape::new(p, cfg, pens.clone()),
+                lead: 0.0,
+                failed,
+            });
+        }
+        Ok(Tangents {
+            dirs,
+            v_end: vec![0.0; sig],
+            f_end: vec![0.0; n],
+            piece: 0.0,
+            settled: false,
+            h0: cfg.dt * p.time_scale,
+            sx: vec![0.0; n],
+            sv: vec![0.0; sig],
+            sdx: vec![0.0; n],
+            x4: vec![0.0; n],
+            f4: vec![0.0; n],
+            switch_ids: p.guards.iter().map(|(s, _)| m.id(*s).to_string()).collect(),
+        })
+    }
+
+    /// After the run's step of `h` from (t, x0), its stages `k` (`k[0..4]`, RK4's), to `x1`
+    /// with rates `f1` and signals `v1` there, every mode held as `modes`: each tangent
+    /// stepped, and the samples strictly inside the step recorded. `event`: the step ends on
+    /// a located mode change, whose event function may be a kink of the rates (a dead band
+    /// left): the tangent's rate at the end, which the samples inside read, is then taken a
+    /// sliver before it, on the side the step comes from.
+    #[allow(clippy::too_many_arguments)]
+    pub fn step(
+        &mut self,
+        p: &Program,
+        t: f64,
+        h: f64,
+        x0: &[f64],
+        k: &[Vec<f64>],
+        x1: &[f64],
+        f1: &[f64],
+        v1: &[f64],
+        modes: &Modes,
+        held: &[f64],
+        event: bool,
+    ) {
+        self.v_end.copy_from_slice(v1);
+        self.f_end.copy_from_slice(f1);
+        self.piece = t;
+        // The last stage and the end, on the located change when the step ends on one: their
+        // quotients taken a sliver back from it (the run's own rates there too).
+        let back = if event { 1e-3 * h } else { 0.0 };
+        for j in 0..x0.len() {
+            self.x4[j] = (x0[j] + h * k[2][j]) - back * k[3][j];
+            self.sx[j] = x1[j] - back * f1[j];
+        }
+        if event {
+            p.rates(t + h - back, t, &self.x4, &mut self.sv, &mut self.f4, modes, held);
+            p.rates(t + h - back, t, &self.sx, &mut self.sv, &mut self.sdx, modes, held);
+        } else {
+            self.f4.copy_from_slice(&k[3]);
+            self.sdx.copy_from_slice(f1);
+        }
+        let last = Last { back, x4: &self.x4, f4: &self.f4, x1: &self.sx, f1: &self.sdx };
+        for d in self.dirs.iter_mut().filter(|d| d.failed.is_none()) {
+            d.step(t, h, x0, k, &last, modes, held);
+        }
+        // The samples inside: the run's state and signals from its interpolant, once for all.
+        let beta = p.time_scale;
+        let Some(first) = self.dirs.first() else { return };
+        for ts in first.tape.due_inside(beta, t + h) {
+            let theta = ((ts * beta - t) / h).clamp(0.0, 1.0);
+            hermite(h, theta, x0, &k[0], x1, f1, &mut self.sx);
+            p.eval(ts * beta, t, &self.sx, &mut self.sv, &mut self.sdx, modes, held);
+            for d in &mut self.dirs {
+                if d.failed.is_none() {
+                    hermite(h, theta, &d.s, &d.ds, &d.s1, &d.ds1, &mut d.xt);
+                    for (x, s) in d.xt.iter_mut().zip(&self.sx) {
+                        *x = s + d.delta * *x;
+                    }
+                    d.p.eval(ts * beta, t, &d.xt, &mut d.vt, &mut d.kt, modes, held);
+                    for ((dv, a), b) in d.dv.iter_mut().zip(&d.vt).zip(&self.sv) {
+                        *dv = (a - b) / d.delta;
+                    }
+                }
+                d.tape.push(ts, &d.dv);
+            }
+        }
+        for d in self.dirs.iter_mut().filter(|d| d.failed.is_none()) {
+            std::mem::swap(&mut d.s, &mut d.s1);
+            std::mem::swap(&mut d.ds, &mut d.ds1);
+        }
+        self.settled = !event;
+    }
+
+    /// At the instant the run has reached, machine time `t`: state `x`, signals `v` and rates
+    /// `k0` under `modes` (evaluated on the pieces of `piece`). `before`: the modes held through
+    /// the step, when it ended on a located mode change, across which each tangent jumps. Then
+    /// every tangent's rate and the pens' sensitivities due now.
+    #[allow(clippy::too_many_arguments)]
+    pub fn instant(
+        &mut self,
+        p: &Program,
+        t: f64,
+        piece: f64,
+        before: Option<&Modes>,
+        x: &[f64],
+        v: &[f64],
+        k0: &[f64],
+        modes: &Modes,
+        held: &[f64],
+    ) {
+        // A step landed on a located change whose state there does not yet call for it jumps
+        // nothing: the next, short step meets it.
+        if let Some(before) = before.filter(|b| *b != modes) {
+            self.jump(p, t, before, x, k0, modes, held);
+        }
+        // The common instant, nothing changed and the pieces those of the step's end: its
+        // evaluation there is the tangent's rate and signals now.
+        let reuse = std::mem::take(&mut self.settled) && before.is_none() && piece == self.piece;
+        for d in &mut self.dirs {
+            if reuse && d.failed.is_none() {
+                quotient(&mut d.dv, &d.ve, v, d.delta);
+            } else if d.failed.is_none() {
+                // Past a change, the rates are taken a lead beyond it, on the side the run goes
+                // on to, whatever side of a kink there the direction's own state lies.
+                let (xb, vb, kb) = if d.lead > 0.0 {
+                    for (b, (x, f)) in self.sx.iter_mut().zip(x.iter().zip(k0)) {
+                        *b = x + d.lead * f;
+                    }
+                    p.eval(t + d.lead, piece, &self.sx, &mut self.sv, &mut self.sdx, modes, held);
+                    (&self.sx[..], &self.sv[..], &self.sdx[..])
+                } else {
+                    (x, v, k0)
+                };
+                for ((xt, x), s) in d.xt.iter_mut().zip(xb).zip(&d.s) {
+                    *xt = x + d.delta * s;
+                }
+                d.p.eval(t + d.lead, piece, &d.xt, &mut d.vt, &mut d.kt, modes, held);
+                quotient(&mut d.ds, &d.kt, kb, d.delta);
+                quotient(&mut d.dv, &d.vt, vb, d.delta);
+                d.lead = 0.0;
+            }
+            d.tape.at(t / p.time_scale, &d.dv);
+        }
+    }
+
+    /// The saltation at a located mode change at machine time `t` (from the modes `before` to
+    /// `after`, whose rates at `x` are `f_after`).
+    #[allow(clippy::too_many_arguments)]
+    fn jump(&mut self, p: &Program, t: f64, before: &Modes, x: &[f64], f_after: &[f64], after: &Modes, held: &[f64]) {
+        // The event functions just past the instant, the modes still held. Past it, not
+        // before: an event function may be flat on the side it comes from (a dead band's
+        // output, nought until the band is left).
+        let eta0 = 1e-6 * self.h0;
+        let ahead = Ahead { p, t, piece: self.piece, x, f: &self.f_end, before, after, held };
+        ahead.at(eta0, &mut self.sx, &mut self.sv, &mut self.sdx);
+        let Some((trigger, g0, _)) = self.trigger(p, x, before, after) else {
+            let why = format!("at t = {:.6} s {}", t / p.time_scale, self.unmeasured(before, after));
+            for d in &mut self.dirs {
+                d.failed.get_or_insert_with(|| why.clone());
+            }
+            return;
+        };
+        for d in self.dirs.iter_mut().filter(|d| d.failed.is_none()) {
+            // Far enough past the instant that this direction's own crossing lies behind too.
+            let mut eta = eta0;
+            let mut dtau = f64::NAN;
+            for _ in 0..4 {
+                dtau = ahead.dtau(d, trigger, g0, eta, (&mut self.sx, &mut self.sv, &mut self.sdx));
+                if !dtau.is_finite() || 4.0 * (d.delta * dtau).abs() <= eta {
+                    break;
+                }
+                eta = 16.0 * (d.delta * dtau).abs();
+            }
+            if !dtau.is_finite() || (dtau * d.delta).abs() > self.h0 {
+                d.failed = Some(format!(
+                    "at t = {:.6} s the switch grazes (its event function barely crosses zero): the instant does not move smoothly with it",
+                    t / p.time_scale
+                ));
+                continue;
+            }
+            for ((s, fb), fa) in d.s.iter_mut().zip(&self.f_end).zip(f_after) {
+                *s += (fb - fa) * dtau;
+            }
+            // Well past where this direction's own change lies, and never nought.
+            d.lead = (8.0 * (d.delta * dtau).abs()).max(eta0);
+        }
+    }
+
+    /// The mode change that made the event, with its event function at the instant and just
+    /// past it (`sv`): of those that changed and have one, the one that crosses zero soonest
+    /// along the flow. One that turned because another did (a comparator on a rate held at
+    /// nought while stuck) does not cross at all.
+    fn trigger(&self, p: &Program, x: &[f64], before: &Modes, after: &Modes) -> Option<(Trigger, f64, f64)> {
+        let switches =
+            (0..before.switches.len()).filter(|&k| before.switches[k] != after.switches[k]).map(Trigger::Switch);
+        let stops = (0..before.stops.len()).filter(|&k| before.stops[k] != after.stops[k]).map(Trigger::Stop);
+        switches
+            .chain(stops)
+            .filter_map(|tr| {
+                let g0 = margin(p, tr, x, &self.v_end, before, after)?;
+                let g1 = margin(p, tr, &self.sx, &self.sv, before, after)?;
+                (g1 != g0).then_some((tr, g0, g1, (g0 / (g1 - g0)).abs()))
+            })
+            .min_by(|a, b| a.3.total_cmp(&b.3))
+            .map(|(tr, g0, g1, _)| (tr, g0, g1))
+    }
+
+    /// What changed at an event none of whose changes has an event function.
+    fn unmeasured(&self, before: &Modes, after: &Modes) -> String {
+        let ids: Vec<&str> = (0..before.switches.len())
+            .filter(|&k| before.switches[k] != after.switches[k])
+            .map(|k| self.switch_ids[k].as_str())
+            .collect();
+        format!("`{}` switched, and it has no event function whose crossing the instant follows", ids.join("`, `"))
+    }
+
+    /// Each direction's recording (d pen / d p at every sample) or why it has none.
+    pub fn finish(self) -> Vec<Result<Recording, String>> {
+        self.dirs.into_iter().map(|d| d.failed.map_or_else(|| Ok(d.tape.finish()), Err)).collect()
+    }
+}
+
+impl Dir {
+    /// The tangent through the run's step (its stages `k`), into `s1`, and its rate `ds1` (its
+    /// signals `ve`) where `last` says.
+    #[allow(clippy::too_many_arguments)]
+    fn step(&mut self, t: f64, h: f64, x0: &[f64], k: &[Vec<f64>], last: &Last, modes: &Modes, held: &[f64]) {
+        let dl = self.delta;
+        for (i, c) in [0.5, 0.5, 1.0].into_iter().enumerate() {
+            for j in 0..x0.len() {
+                let prev = if i == 0 { self.ds[j] } else { self.dk[i - 1][j] };
+                // The run's own stage state, as its step forms it, then moved along the tangent.
+                let base = if i == 2 { last.x4[j] } else { x0[j] + c * h * k[i][j] };
+                self.xt[j] = base + dl * (self.s[j] + c * h * prev);
+            }
+            let (at, base) = if i == 2 { (t + h - last.back, last.f4) } else { (t + c * h, &k[i + 1][..]) };
+            self.p.rates(at, t, &self.xt, &mut self.vt, &mut self.kt, modes, held);
+            quotient(&mut self.dk[i], &self.kt, base, dl);
+        }
+        let [dk2, dk3, dk4] = &self.dk;
+        for j in 0..x0.len() {
+            self.s1[j] = self.s[j] + h / 6.0 * (self.ds[j] + 2.0 * (dk2[j] + dk3[j]) + dk4[j]);
+            self.xt[j] = last.x1[j] + dl * self.s1[j];
+        }
+        self.p.eval(t + h - last.back, t, &self.xt, &mut self.ve, &mut self.kt, modes, held);
+        quotient(&mut self.ds1, &self.kt, last.f1, dl);
+    }
+}
+
+/// The run just past a located change at machine time `t` (state `x`, rates `f` under the
+/// modes `before`, held a little beyond it), where its event function is read.
+struct Ahead<'a> {
+    p: &'a Program,
+    t: f64,
+    piece: f64,
+    x: &'a [f64],
+    f: &'a [f64],
+    before: &'a Modes,
+    after: &'a Modes,
+    held: &'a [f64],
+}
+
+impl Ahead<'_> {
+    /// The run's state `eta` past the instant into `x`, its signals into `v`.
+    fn at(&self, eta: f64, x: &mut [f64], v: &mut [f64], dx: &mut [f64]) {
+        for (b, (x0, f)) in x.iter_mut().zip(self.x.iter().zip(self.f)) {
+            *b = x0 + eta * f;
+        }
+        self.p.eval(self.t + eta, self.piece, x, v, dx, self.before, self.held);
+    }
+
+    /// How direction `d` moves the instant: dτ = −(∂g along it)/ġ, both read `eta` past the
+    /// instant (`g0`: the event function at it).
+    fn dtau(
+        &self,
+        d: &mut Dir,
+        trigger: Trigger,
+        g0: f64,
+        eta: f64,
+        scratch: (&mut [f64], &mut [f64], &mut [f64]),
+    ) -> f64 {
+        let (x, v, dx) = scratch;
+        self.at(eta, x, v, dx);
+        let g1 = margin(self.p, trigger, x, v, self.before, self.after).unwrap_or(0.0);
+        for ((xt, x), s) in d.xt.iter_mut().zip(x.iter()).zip(&d.s) {
+            *xt = x + d.delta * s;
+        }
+        d.p.eval(self.t + eta, self.piece, &d.xt, &mut d.vt, &mut d.kt, self.before, self.held);
+        let dg = (margin(&d.p, trigger, &d.xt, &d.vt, self.before, self.after).unwrap_or(0.0) - g1) / d.delta;
+        -dg / ((g1 - g0) / eta)
+    }
+}
+
+/// Where a step's last stage and end are differenced: `back` (machine time) before the
+/// located change the step ends on (nought for any other step), the run's states and rates
+/// there.
+struct Last<'a> {
+    back: f64,
+    x4: &'a [f64],
+    f4: &'a [f64],
+    x1: &'a [f64],
+    f1: &'a [f64],
+}
+
+/// `out = (a − b) / δ`, element by element.
+#[inline]
+fn quotient(out: &mut [f64], a: &[f64], b: &[f64], delta: f64) {
+    for ((o, a), b) in out.iter_mut().zip(a).zip(b) {
+        *o = (a - b) / delta;
+    }
+}
+
+/// The event function of a mode change at state `x`, signals `v` (before the change): a
+/// switch's guard's, an integrator's distance to the stop it reaches, or its push off the stop
+/// it leaves.
+fn margin(p: &Program, trigger: Trigger, x: &[f64], v: &[f64], before: &Modes, after: &Modes) -> Option<f64> {
+    match trigger {
+        Trigger::Switch(k) => p.guards[k].1.margin(v, before.switches[k]),
+        Trigger::Stop(k) => {
+            let integ = &p.states[k].1;
+            let (lo, hi) = integ.limits?;
+            Some(match (before.stops[k], after.stops[k]) {
+                (0, s) if s > 0 => x[k] - hi,
+                (0, _) => x[k] - lo,
+                _ => integ.raw_rate(v),
+            })
+        }
+    }
+}
+
+/// The program at `name` = `value` + δ (or − δ where + δ is refused), and δ.
+fn stepped(m: &Machine, name: &str, value: f64) -> Result<(Program, f64), (String, String)> {
+    let delta = REL * value.abs().max(1.0);
+    let mut why = String::new();
+    for d in [delta, -delta] {
+        let mut q = m.clone();
+        match q.set(name, patchboard_patch::InputValue::Number(value + d)) {
+            Ok(()) => return Ok((q.program, d)),
+            Err(e) => why = e.to_string(),
+        }
+    }
+    Err((name.to_string(), why))
+}

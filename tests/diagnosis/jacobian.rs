@@ -1,0 +1,41 @@
+//! The Jacobian of a model's residuals from the engine's sensitivities, against central
+//! differences of the residuals themselves: a hypothesis's parameter and a pot's dial on the
+//! steering gear (switches, stops, stick–slip), through the nuisances a rig makes the fit
+//! solve (an offset per run and channel, a drift per run).
+
+use super::{recordings, rig, three};
+use crate::support::{load, patches};
+use patchboard_diagnose::fit::Context;
+use patchboard_diagnose::model::{Model, ModelOptions};
+use patchboard_diagnose::{Catalogue, Drift, Hypothesis, Nuisances, Offsets};
+use std::collections::BTreeMap;
+use std::sync::Arc;
+
+#[test]
+fn the_residuals_jacobian_from_sensitivities_is_their_central_differences() {
+    let base = load(&patches().join("fig4-baseline.yaml"), &[], &[]);
+    let channels = ["theta", "theta_dot", "p_l"];
+    let set = recordings(&["rate_damping"], &[("rd_c", 6.0e4)], &three(&[0.6, 0.9], &channels), rig());
+    let catalogue = Catalogue::load(&patches().join("hypotheses")).unwrap();
+    let damping = catalogue.hypotheses.iter().find(|h| h.id == "rate_damping").unwrap().clone();
+    let opts = ModelOptions::default();
+    let dial = Model::new(&base, &[], &opts).unwrap().machine().number("pot4").unwrap();
+    let model = Model::new(&base, &[damping, Arc::new(Hypothesis::pot("pot4", dial))], &opts).unwrap();
+    let scales: BTreeMap<String, f64> =
+        [("theta", 35.0), ("theta_dot", 10.0), ("p_l", 3000.0)].into_iter().map(|(c, s)| (c.to_string(), s)).collect();
+    let nuis = Nuisances { offsets: Offsets::PerRun, drift: Drift::On };
+    let ctx = Context { runs: &set.runs, scales: &scales, nuis, validation: &[], sigma: 0.01 };
+    let values = vec![3.0e4, dial * 0.97];
+    let exact = model.jacobian(ctx, &values).unwrap().unwrap_or_else(|why| panic!("{why}"));
+    for (j, p) in model.params().iter().enumerate() {
+        let h = 1e-6 * (p.hi - p.lo);
+        let at = |d: f64| {
+            let mut v = values.clone();
+            v[j] += d;
+            model.residuals(ctx, &v).unwrap()
+        };
+        let d = (at(h) - at(-h)) / (2.0 * h);
+        let gap = (exact.column(j) - &d).amax() / d.amax();
+        assert!(d.amax() > 0.0 && gap < 1e-5, "column {j}: {gap:e} of its largest entry apart");
+    }
+}

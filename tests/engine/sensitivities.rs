@@ -1,0 +1,175 @@
+//! A run's sensitivities (∂pen/∂p stepped beside the run) against what they are the
+//! derivative of: closed forms where there are some, central differences of whole runs
+//! elsewhere — on a smooth patch, across a relay's switches, on a stop, and through the
+//! steering gear's limiters, dead band, stops and stick–slip comparators.
+
+use crate::support::root;
+use patchboard_engine::{BuildOptions, Machine, Method, Recording, RunConfig, SensitivityError};
+use patchboard_patch::{InputValue, Patch};
+
+fn inline(text: &str) -> Machine {
+    let patch = Patch::parse(text, std::path::Path::new("inline.yaml")).unwrap_or_else(|d| panic!("{d}"));
+    Machine::build(&patch, &BuildOptions::default()).unwrap_or_else(|d| panic!("{d}"))
+}
+
+fn load(path: &str) -> Machine {
+    let patch = Patch::load(&root().join(path)).unwrap_or_else(|d| panic!("{d}"));
+    Machine::build(&patch, &BuildOptions::default()).unwrap_or_else(|d| panic!("{d}"))
+}
+
+/// ∂pen/∂`name` by central differences of two whole runs at `name` ± `h`, per pen.
+fn central(m: &Machine, cfg: &RunConfig, name: &str, h: f64) -> Vec<Vec<f64>> {
+    let p = m.number(name).unwrap();
+    let at = |v: f64| {
+        let mut q = m.clone();
+        q.set(name, InputValue::Number(v)).unwrap();
+        q.run(cfg).unwrap().recording
+    };
+    let (hi, lo) = (at(p + h), at(p - h));
+    hi.traces.iter().zip(&lo.traces).map(|(a, b)| a.iter().zip(b).map(|(a, b)| (a - b) / (2.0 * h)).collect()).collect()
+}
+
+/// The largest difference between two sets of traces, over the largest magnitude of `want`.
+fn relative_gap(got: &Recording, want: &[Vec<f64>]) -> f64 {
+    let (mut gap, mut scale) = (0.0f64, 0.0f64);
+    for (g, w) in got.traces.iter().zip(want) {
+        assert_eq!(g.len(), w.len());
+        for (g, w) in g.iter().zip(w) {
+            gap = gap.max((g - w).abs());
+            scale = scale.max(w.abs());
+        }
+    }
+    assert!(scale > 0.0, "the pens do not move with it");
+    gap / scale
+}
+
+fn spring() -> Machine {
+    load("examples/textbook/spring-mass-damper.yaml")
+}
+
+/// At the steps' ends and, read from the interpolants of the state and of the tangent, between
+/// them (every 3.7 ms at a step of 1 ms).
+#[test]
+fn a_smooth_patch_moves_with_its_inputs_as_its_runs_at_either_side_say() {
+    let m = spring();
+    for sample in [0.01, 0.0037] {
+        let cfg = RunConfig { t_end: 10.0, dt: 1e-3, sample, ..RunConfig::default() };
+        let r = m.run_sensitive(&cfg, &["omega", "zeta"]).unwrap();
+        for s in &r.sensitivities {
+            let want = central(&m, &cfg, &s.name, 1e-5 * m.number(&s.name).unwrap());
+            let gap = relative_gap(s.recording.as_ref().unwrap(), &want);
+            assert!(gap < 1e-6, "∂/∂{} every {sample} s: {gap:e} of its largest value apart", s.name);
+        }
+    }
+}
+
+#[test]
+fn the_run_beside_its_sensitivities_is_the_run_to_the_bit() {
+    let cfg = RunConfig { t_end: 10.0, dt: 1e-3, sample: 0.01, ..RunConfig::default() };
+    for interpret in [false, true] {
+        let patch = Patch::load(&root().join("patches/fig4-baseline.yaml")).unwrap();
+        let m = Machine::build(&patch, &BuildOptions { interpret, ..BuildOptions::default() }).unwrap();
+        let plain = m.run(&cfg).unwrap();
+        let r = m.run_sensitive(&cfg, &["speed_ratio"]).unwrap();
+        assert_eq!(r.run.recording, plain.recording, "interpret: {interpret}");
+        assert_eq!(r.run.events, plain.events);
+        assert_eq!(r.sensitivities[0].recording.as_ref().unwrap().t, plain.recording.t);
+    }
+}
+
+/// ẋ = −rate·r with a relay of hysteresis ±0.8: x is the unit-rate triangle T at rate·t, so
+/// ∂x/∂rate = t·T′(rate·t) = t·ẋ/rate exactly, between the corners. Without the jump at each
+/// switch the tangent would not turn at the corners with the state.
+#[test]
+fn across_a_relays_switches_the_tangent_jumps_as_the_corners_move() {
+    let m = inline(
+        "inputs: {rate: {default: 0.7}}\ncomponents:\n  r: {kind: relay, input: x, on: 0.8, off: -0.8}\n  k: {kind: pot, input: r, expression: rate}\n  x: {kind: integrator, inputs: [k]}\npens: [{id: x, signal: x}, {id: r, signal: r}]\n",
+    );
+    let rate = 0.7;
+    for sample in [0.01, 0.0037] {
+        let cfg = RunConfig { t_end: 20.0, dt: 1e-3, sample, ..RunConfig::default() };
+        let r = m.run_sensitive(&cfg, &["rate"]).unwrap();
+        let tan = r.sensitivities[0].recording.as_ref().unwrap().column("x").unwrap();
+        let (x, relay) = (r.run.recording.column("x").unwrap(), r.run.recording.column("r").unwrap());
+        let corners: Vec<f64> = r.run.events.iter().map(|e| e.t).collect();
+        assert!(corners.len() >= 4, "{corners:?}");
+        let mut checked = 0;
+        for (i, &t) in r.run.recording.t.iter().enumerate() {
+            if corners.iter().any(|c| (c - t).abs() < 2e-3) {
+                continue;
+            }
+            let slope = -rate * relay[i]; // ẋ
+            let want = t * slope / rate;
+            let got = tan[i];
+            assert!((got - want).abs() < 1e-6 * t.max(1.0), "t = {t}: ∂x/∂rate = {got} (want {want}, x = {})", x[i]);
+            checked += 1;
+        }
+        assert!(checked as f64 > 0.95 * 20.0 / sample, "{checked} samples away from the corners");
+    }
+}
+
+/// ẋ = k until the stop at 0.5: x = min(k·t, 0.5), so ∂x/∂k = t until k·t = 0.5, then 0.
+#[test]
+fn on_a_stop_the_tangent_of_the_stopped_state_is_nought() {
+    let m = inline(
+        "inputs: {k: {default: 0.2}}\ncomponents:\n  one: {kind: constant, value: -1}\n  p: {kind: pot, input: one, expression: k}\n  x: {kind: integrator, inputs: [p], limits: [-1, 0.5]}\npens: [{id: x, signal: x}]\n",
+    );
+    let cfg = RunConfig { t_end: 5.0, dt: 1e-2, sample: 0.05, ..RunConfig::default() };
+    let r = m.run_sensitive(&cfg, &["k"]).unwrap();
+    let tan = r.sensitivities[0].recording.as_ref().unwrap().column("x").unwrap();
+    for (t, d) in r.run.recording.t.iter().zip(&tan) {
+        let want = if 0.2 * t < 0.5 { *t } else { 0.0 };
+        if (t - 2.5).abs() > 1e-9 {
+            assert!((d - want).abs() < 1e-6, "t = {t}: ∂x/∂k = {d}, want {want}");
+        }
+    }
+}
+
+/// The steering gear of Figure 4: the flapper's feedback limiter, the spool's stops, the dead
+/// band (whose edge is the valve comparator's switch: a kink on the switching surface), the
+/// valve's switches and eq. 9's stick–slip comparators (every change located) all act in the
+/// first 12.4 s of the 35° order. Compared with central differences at a step small enough
+/// that no switch moves by more than a sliver of a step (measured: 3e-8 … 8e-7 of each largest
+/// value). Not beyond 12.5 s: there the stuck rudder creeps within the band and breaks away
+/// again a microsecond later, the order of the two turns on the step, and central differences of
+/// whole runs no longer converge (2e-2, 0.3, 1.1 apart from the tangent at a step of 1e-6,
+/// 1e-7, 1e-8, which itself stays put).
+#[test]
+fn through_the_steering_gears_switches_and_stops_the_tangents_are_the_runs_differences() {
+    let mut m = load("patches/fig4-baseline.yaml");
+    m.set("speed_ratio", InputValue::Number(0.8)).unwrap(); // T_H's pot is at 1 at full speed
+    let cfg = RunConfig { t_end: 12.4, dt: 1e-3, sample: 0.01, ..RunConfig::default() };
+    let names = ["speed_ratio", "pot1", "pot4", "pot7", "pot24"];
+    let r = m.run_sensitive(&cfg, &names).unwrap();
+    assert!(r.run.events.len() > 10, "{} events", r.run.events.len());
+    for s in &r.sensitivities {
+        let want = central(&m, &cfg, &s.name, 1e-6 * m.number(&s.name).unwrap().abs().max(1.0));
+        let gap = relative_gap(s.recording.as_ref().unwrap_or_else(|e| panic!("{}: {e}", s.name)), &want);
+        assert!(gap < 1e-6, "∂/∂{}: {gap:e} of its largest value from central differences", s.name);
+    }
+}
+
+#[test]
+fn what_the_tangents_cannot_follow_is_refused_and_named() {
+    let triangle = load("examples/textbook/triangle.yaml");
+    let cfg = RunConfig { t_end: 1.0, ..RunConfig::default() };
+    match triangle.run_sensitive(&cfg, &["rate"]) {
+        Err(SensitivityError::Unsupported(why)) => assert!(why.contains("`peak`"), "{why}"),
+        other => panic!("{other:?}"),
+    }
+    let m = spring();
+    let dopri = RunConfig { method: Method::Dopri, ..cfg.clone() };
+    assert!(matches!(m.run_sensitive(&dopri, &["zeta"]), Err(SensitivityError::Unsupported(_))));
+    match m.run_sensitive(&cfg, &["u"]) {
+        Err(SensitivityError::Setting { name, .. }) => assert_eq!(name, "u", "a command signal is no number"),
+        other => panic!("{other:?}"),
+    }
+    // The time scale moves with β: no derivative along it, said so, the others still taken.
+    let scaled = inline(
+        "inputs: {b: {default: 2}, k: {default: 0.5}}\ntime_scale: b\ncomponents:\n  p: {kind: pot, input: x, expression: k}\n  x: {kind: integrator, inputs: [p], ic: -1}\npens: [{id: x, signal: x}]\n",
+    );
+    let r = scaled.run_sensitive(&cfg, &["b", "k"]).unwrap();
+    let why = r.sensitivities[0].recording.as_ref().unwrap_err();
+    assert!(why.contains("time scale"), "{why}");
+    assert!(r.sensitivities[1].recording.is_ok());
+}
