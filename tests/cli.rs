@@ -312,3 +312,43 @@ fn the_extended_patch_reads_with_the_offsets_and_drifts_the_report_fitted() {
         assert!((replayed - reported).abs() < 1e-9, "{channel}: replayed {replayed}, reported {reported}");
     }
 }
+
+/// `run --sensitivity` writes ∂pen/∂p beside the run: for the spring–mass–damper, the columns
+/// are the central differences of two whole runs at ζ ± 10⁻⁵; a name that is no number, or a
+/// patch whose values the tangents do not follow, is refused with the reason and no file.
+#[test]
+fn run_writes_each_pens_sensitivity_and_refuses_what_it_cannot_differentiate() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = |name: &str| dir.path().join(name).to_str().unwrap().to_string();
+    let spring = "examples/textbook/spring-mass-damper.yaml";
+    let out = patchboard(&["run", spring, "--sensitivity", "zeta", "--sensitivity-csv", &path("dz.csv")]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let header = std::fs::read_to_string(path("dz.csv")).unwrap().lines().next().unwrap().to_string();
+    assert!(header.starts_with("t,d(x)/d(zeta)"), "{header}");
+    let runs: Vec<Vec<f64>> = ["0.20001", "0.19999"]
+        .iter()
+        .map(|z| {
+            let csv = path(&format!("x{z}.csv"));
+            let out = patchboard(&["run", spring, "--set", &format!("zeta={z}"), "--csv", &csv]);
+            assert!(out.status.success());
+            column(std::path::Path::new(&csv), "x")
+        })
+        .collect();
+    let tangent = column(&dir.path().join("dz.csv"), "d(x)/d(zeta)");
+    let scale = tangent.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    for ((d, a), b) in tangent.iter().zip(&runs[0]).zip(&runs[1]) {
+        assert!((d - (a - b) / 2e-5).abs() < 1e-5 * scale, "{d} against {}", (a - b) / 2e-5);
+    }
+    for (args, says) in [
+        (vec!["run", "examples/textbook/triangle.yaml", "--sensitivity", "rate"], "`peak` keeps a value"),
+        (vec!["run", spring, "--sensitivity", "u"], "a command signal"),
+        (vec!["run", spring, "--sensitivity", "zeat"], "did you mean `zeta`"),
+    ] {
+        let csv = path("refused.csv");
+        let out = patchboard(&[&args[..], &["--sensitivity-csv", &csv]].concat());
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{stderr}");
+        assert!(stderr.contains(says), "{stderr}");
+        assert!(!std::path::Path::new(&csv).exists());
+    }
+}

@@ -141,6 +141,14 @@ pub struct RunArgs {
     pub plot: Option<PathBuf>,
     #[arg(long, value_enum, default_value_t = Layout::Overlay)]
     pub layout: Layout,
+    /// How every pen moves with this run input, parameter or pot dial (repeat for more; with
+    /// --sensitivity-csv): ∂pen/∂p stepped beside the run, exact across located switches (RK4).
+    #[arg(long = "sensitivity", value_name = "NAME", requires = "sensitivity_csv", conflicts_with = "rep_op")]
+    pub sensitivity: Vec<String>,
+    /// Write the sensitivities here: `t`, then `d(PEN)/d(NAME)` per name and pen (physical
+    /// units per unit of the name).
+    #[arg(long, value_name = "FILE", requires = "sensitivity")]
+    pub sensitivity_csv: Option<PathBuf>,
     /// Replay a recorded run of this recording set (with --run): its inputs as its manifest
     /// gives them (a recorded command column fed as recorded), recorded at its own instants.
     #[arg(long, value_name = "DIR", requires = "replay")]

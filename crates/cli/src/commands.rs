@@ -2,7 +2,9 @@
 
 use crate::args::{CheckArgs, Cli, Command, DrawArgs, PotsArgs, RunArgs, RunSettings};
 use crate::output;
-use crate::setup::{build_machine, describe, load_patch, load_with_dials, outputs, run_config, run_machine};
+use crate::setup::{
+    build_machine, describe, load_patch, load_with_dials, outputs, run_config, run_machine, run_sensitive,
+};
 use crate::{charts, Exit};
 use patchboard_engine::components::KINDS;
 use patchboard_engine::scaling;
@@ -100,6 +102,9 @@ fn run(a: &RunArgs) -> anyhow::Result<u8> {
     if let Some(path) = &a.scaling_json {
         outs.file(path, "--scaling-json")?;
     }
+    if let Some(path) = &a.sensitivity_csv {
+        outs.file(path, "--sensitivity-csv")?;
+    }
     let (mut patch, dials) = load_with_dials(&a.patch)?;
     let replay = match (&a.data, &a.replay) {
         (Some(dir), Some(run)) => Some(replay(&mut patch, (dir, a.segments), run, &a.patch.over.sets)?),
@@ -127,6 +132,7 @@ fn run(a: &RunArgs) -> anyhow::Result<u8> {
         errln!("error: {e}");
         Exit(2)
     })?;
+    let mut sensitivities = Vec::new();
     let result = match rep {
         Some(rep) => {
             if let Err(e) = cfg.validate_for(machine.program()) {
@@ -143,6 +149,11 @@ fn run(a: &RunArgs) -> anyhow::Result<u8> {
                 Exit(if matches!(e, patchboard_engine::RepOpError::Run(..)) { 1 } else { 2 })
             })?
         }
+        None if !a.sensitivity.is_empty() => {
+            let s = run_sensitive(&machine, &cfg, &a.sensitivity)?;
+            sensitivities = s.sensitivities;
+            s.run
+        }
         None => run_machine(&machine, &cfg)?,
     };
     summary(&patch, &machine, &cfg, &result);
@@ -157,6 +168,10 @@ fn run(a: &RunArgs) -> anyhow::Result<u8> {
     if let Some(path) = &a.csv {
         output::write_atomic(path, |w| result.recording.write_csv(w))?;
         outln!("wrote {} ({} samples)", path.display(), result.recording.t.len());
+    }
+    if let Some(path) = &a.sensitivity_csv {
+        output::write_atomic(path, |w| patchboard_engine::write_sensitivities(&sensitivities, w))?;
+        outln!("wrote {} (∂ of {} pens by {})", path.display(), result.recording.pens.len(), a.sensitivity.join(", "));
     }
     if let Some(path) = &a.plot {
         if pairs.is_empty() {

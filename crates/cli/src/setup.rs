@@ -6,7 +6,9 @@ use crate::args::{MethodArg, PatchArgs, Pots, RunSettings};
 use crate::output::Outputs;
 use crate::Exit;
 use anyhow::Context;
-use patchboard_engine::{BuildOptions, Machine, Method, PotMode, Run, RunConfig, RunRequest, RunRequestError};
+use patchboard_engine::{
+    BuildOptions, Machine, Method, PotMode, Run, RunConfig, RunRequest, RunRequestError, SensitiveRun, SensitivityError,
+};
 use patchboard_patch::diag::{clip, QUOTE_LIMIT};
 use patchboard_patch::Patch;
 
@@ -139,4 +141,31 @@ pub fn run_machine(machine: &Machine, cfg: &RunConfig) -> anyhow::Result<Run> {
         return Err(Exit(2).into());
     }
     machine.run(cfg).context("the run failed")
+}
+
+/// [`run_machine`] with the sensitivities to `names`: a name that is no number, or a patch the
+/// tangents do not follow, is refused (exit 2); a name along which this run has no derivative
+/// fails the command (exit 1), saying why.
+pub fn run_sensitive(machine: &Machine, cfg: &RunConfig, names: &[String]) -> anyhow::Result<SensitiveRun> {
+    if let Err(e) = cfg.validate_for(machine.program()) {
+        errln!("error: {e}");
+        return Err(Exit(2).into());
+    }
+    let names: Vec<&str> = names.iter().map(String::as_str).collect();
+    let s = match machine.run_sensitive(cfg, &names) {
+        Ok(s) => s,
+        Err(SensitivityError::Run(e)) => return Err(anyhow::Error::new(e).context("the run failed")),
+        Err(e) => {
+            errln!("error: {e}");
+            return Err(Exit(2).into());
+        }
+    };
+    let missing: Vec<_> = s.sensitivities.iter().filter_map(|x| Some((&x.name, x.recording.as_ref().err()?))).collect();
+    for (name, why) in &missing {
+        errln!("error: no sensitivity to `{name}` on this run: {why}");
+    }
+    if !missing.is_empty() {
+        return Err(Exit(1).into());
+    }
+    Ok(s)
 }

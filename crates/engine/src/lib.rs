@@ -55,5 +55,5 @@ pub use overload::{Overload, Peak};
 pub use program::{Modes, Program};
 pub use recorder::{shortest, Divergence, Event, Knot, Recording, Run};
 pub use repop::{RepOp, RepOpError};
-pub use sensitive::{SensitiveRun, Sensitivity, SensitivityError};
+pub use sensitive::{write_sensitivities, SensitiveRun, Sensitivity, SensitivityError};
 pub use settings::KnobKind;

@@ -19,7 +19,7 @@
 
 use crate::config::{Method, RunConfig, RunError};
 use crate::machine::Machine;
-use crate::recorder::{Recording, Run};
+use crate::recorder::{sample_time, shortest, Recording, Run};
 use crate::settings::KnobKind;
 use crate::sim::RunInProgress;
 use crate::tangent::Tangents;
@@ -40,6 +40,22 @@ pub struct SensitiveRun {
 pub struct Sensitivity {
     pub name: String,
     pub recording: Result<Recording, String>,
+}
+
+/// CSV of sensitivities that were all taken: `t`, then `d(PEN)/d(NAME)` for each name in turn
+/// and each pen, physical units per unit of the name; every number in its shortest exact form.
+pub fn write_sensitivities(sensitivities: &[Sensitivity], mut w: impl std::io::Write) -> std::io::Result<()> {
+    let taken: Vec<(&str, &Recording)> =
+        sensitivities.iter().filter_map(|s| s.recording.as_ref().ok().map(|r| (s.name.as_str(), r))).collect();
+    let Some((_, first)) = taken.first() else { return crate::csv::row(&mut w, ["t"]) };
+    let names = taken.iter().flat_map(|(n, r)| r.pens.iter().map(move |p| format!("d({})/d({n})", p.id)));
+    crate::csv::row(&mut w, std::iter::once("t".to_string()).chain(names))?;
+    let cols: Vec<Vec<f64>> = taken.iter().flat_map(|(_, r)| (0..r.pens.len()).map(|i| r.physical(i))).collect();
+    for (k, t) in first.t.iter().enumerate() {
+        let numbers = cols.iter().map(|c| shortest(c[k]));
+        crate::csv::row(&mut w, std::iter::once(sample_time(*t, first.sample)).chain(numbers))?;
+    }
+    Ok(())
 }
 
 /// Why no sensitivities were taken at all.
@@ -85,7 +101,19 @@ impl Machine {
         for name in wrt {
             let value = self.number(name).ok_or_else(|| SensitivityError::Setting {
                 name: name.to_string(),
-                why: "it is no run input, parameter or pot dial set to a number".into(),
+                why: match self.knob(name) {
+                    Some(_) => "it is a command signal, not a number".into(),
+                    None => {
+                        let names = self.knob_names();
+                        let file = &self.plan.patch.file;
+                        let hint =
+                            patchboard_patch::hint::unknown_name_help(file, name, names.iter().map(String::as_str));
+                        format!(
+                            "the patch has no run input, parameter or pot of that name{}",
+                            hint.map_or(String::new(), |h| format!(" ({h})"))
+                        )
+                    }
+                },
             })?;
             at.push((name.to_string(), value));
         }
@@ -123,8 +151,9 @@ impl Machine {
         ids.extend(p.states.iter().filter(|(_, i)| i.ic_control.is_some()).map(|(s, _)| self.id(*s)));
         (!ids.is_empty()).then(|| {
             format!(
-                "`{}` keep a value from instant to instant (a held value, a history, an IC control), which they do not follow",
-                ids.join("`, `")
+                "`{}` {} a value from instant to instant (a held value, a history, an IC control), which the tangents do not follow",
+                ids.join("`, `"),
+                if ids.len() == 1 { "keeps" } else { "keep" }
             )
         })
     }
