@@ -15,8 +15,7 @@ use patchboard_diagnose::{
     charts, report, Catalogue, Diagnosis, Drift, Manifest, Nuisances, Offsets, Options, RecordingSet, Strategy,
 };
 use patchboard_diagnose::{SynthError, SynthOptions};
-use patchboard_engine::recorder::sample_time;
-use patchboard_engine::{BuildOptions, Machine, Method, PotMode, Run, RunConfig, RunRequest};
+use patchboard_engine::{BuildOptions, Machine, PotMode};
 use patchboard_patch::diag::{clip, QUOTE_LIMIT};
 use patchboard_patch::potcheck::{self, PotTable};
 use patchboard_patch::{Diagnostic, Diagnostics, Patch};
@@ -25,6 +24,8 @@ use pyo3::prelude::*;
 use pyo3::types::{PyBytes, PyDict, PyList};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
+
+mod running;
 
 /// Why a call failed, made in Rust (with or without the GIL) and raised in Python.
 enum Fail {
@@ -143,109 +144,8 @@ fn describe(patch: &Patch) -> String {
     s
 }
 
-/// The run settings of `patchboard run`: the arguments over the patch's `run:` defaults over
-/// the engine's (the CLI's `setup::run_config`).
-struct RunArgs {
-    t_end: Option<f64>,
-    dt: Option<f64>,
-    sample: Option<f64>,
-    method: Option<String>,
-    halt_on_overload: bool,
-}
-
-fn run_config(patch: &Patch, a: &RunArgs) -> Result<RunConfig, Fail> {
-    let method: Option<Method> = a.method.as_deref().map(str::parse).transpose().map_err(bad)?;
-    let asked = RunRequest { t_end: a.t_end, dt: a.dt, sample: a.sample, method, halt_on_overload: a.halt_on_overload };
-    RunConfig::for_patch(patch, &asked).map_err(bad)
-}
-
 fn array<'py>(py: Python<'py>, v: Vec<f64>) -> Bound<'py, PyArray1<f64>> {
     PyArray1::from_vec(py, v)
-}
-
-/// `patchboard run`: the recording in physical units, with what the summary prints.
-#[pyfunction]
-#[pyo3(signature = (patch, mods, sets, t_end=None, dt=None, sample=None, method=None, pots="settings", halt_on_overload=false))]
-#[allow(clippy::too_many_arguments)]
-fn run<'py>(
-    py: Python<'py>,
-    patch: PathBuf,
-    mods: Vec<PathBuf>,
-    sets: Vec<(String, String)>,
-    t_end: Option<f64>,
-    dt: Option<f64>,
-    sample: Option<f64>,
-    method: Option<String>,
-    pots: &str,
-    halt_on_overload: bool,
-) -> PyResult<Bound<'py, PyDict>> {
-    let pots = pot_mode(pots).map_err(|f| raise(py, f))?;
-    let args = RunArgs { t_end, dt, sample, method, halt_on_overload };
-    let done = py.detach(move || -> Result<(Patch, Machine, RunConfig, Run), Fail> {
-        let patch = load_patch(&patch, &mods, &sets)?;
-        let machine = build(&patch, pots)?;
-        let cfg = run_config(&patch, &args)?;
-        cfg.validate_for(machine.program()).map_err(bad)?;
-        let run = machine.run(&cfg).map_err(|e| run_failed(format!("the run failed: {e}")))?;
-        Ok((patch, machine, cfg, run))
-    });
-    let (patch, machine, cfg, r) = done.map_err(|f| raise(py, f))?;
-
-    let out = PyDict::new(py);
-    out.set_item("title", describe(&patch))?;
-    out.set_item("patch", patch.file.display().to_string())?;
-    let rec = &r.recording;
-    // The sample times as the CSV writes them (`0.35`, not `0.35000000000000003`).
-    let t: Vec<f64> = rec.t.iter().map(|&t| sample_time(t, rec.sample).parse::<f64>().unwrap_or(t)).collect();
-    out.set_item("t", array(py, t))?;
-    let pens = PyList::empty(py);
-    for (i, p) in rec.pens.iter().enumerate() {
-        let pen = PyDict::new(py);
-        pen.set_item("id", &p.id)?;
-        pen.set_item("label", &p.label)?;
-        pen.set_item("unit", &p.unit)?;
-        pen.set_item("full_scale", p.full_scale)?;
-        pen.set_item("values", array(py, rec.physical(i)))?;
-        pens.append(pen)?;
-    }
-    out.set_item("pens", pens)?;
-    let overloads = PyList::empty(py);
-    for o in &r.overloads {
-        let d = PyDict::new(py);
-        d.set_item("component", &o.component)?;
-        d.set_item("kind", &o.kind)?;
-        d.set_item("first", o.first)?;
-        d.set_item("peak", o.peak)?;
-        d.set_item("peak_at", o.peak_at)?;
-        d.set_item("range", o.range)?;
-        d.set_item("text", o.to_string())?;
-        overloads.append(d)?;
-    }
-    out.set_item("overloads", overloads)?;
-    let diverged = match &r.diverged {
-        Some(d) => {
-            let x = PyDict::new(py);
-            x.set_item("t", d.t)?;
-            x.set_item("component", &d.component)?;
-            x.set_item("value", d.value)?;
-            x.into_any()
-        }
-        None => py.None().into_bound(py),
-    };
-    out.set_item("diverged", diverged)?;
-    out.set_item("halted", r.halted)?;
-    out.set_item("simulated", r.simulated)?;
-    out.set_item("steps", r.steps)?;
-    out.set_item("rejected", r.rejected)?;
-    out.set_item("mode_changes", r.events.len())?;
-    out.set_item("chattered", r.chattered)?;
-    out.set_item("method", cfg.method.to_string())?;
-    out.set_item("dt", cfg.dt)?;
-    out.set_item("sample", cfg.sample)?;
-    out.set_item("t_end", cfg.t_end)?;
-    out.set_item("components", machine.component_count())?;
-    out.set_item("integrators", machine.program().state_count())?;
-    Ok(out)
 }
 
 /// `patchboard pots --json`: every pot against its expression and the published table, as JSON
@@ -589,7 +489,7 @@ fn kinds() -> Vec<(&'static str, &'static str)> {
 /// The native half of `patchboard`: see the package's documentation.
 #[pymodule]
 fn _patchboard(m: &Bound<'_, PyModule>) -> PyResult<()> {
-    m.add_function(wrap_pyfunction!(run, m)?)?;
+    m.add_function(wrap_pyfunction!(running::run, m)?)?;
     m.add_function(wrap_pyfunction!(pots, m)?)?;
     m.add_function(wrap_pyfunction!(diagnose, m)?)?;
     m.add_function(wrap_pyfunction!(synth, m)?)?;

@@ -164,6 +164,22 @@ pens:
 """
 
 
+def test_run_gives_the_sensitivities_the_cli_writes(cli, tmp_path):
+    patch = ROOT / "patches/fig4-baseline.yaml"
+    out = tmp_path / "sensitivities.csv"
+    cli("run", patch, "--t-end", 3, "--set", "speed_ratio=0.8", "--sensitivity", "pot4",
+        "--sensitivity", "speed_ratio", "--sensitivity-csv", out)
+    header, expected = read_csv(out)
+    r = patchboard.run(patch, set={"speed_ratio": 0.8}, t_end=3, sensitivity=["pot4", "speed_ratio"], as_frame=False)
+    assert [k for k in r.keys() if k.startswith("d(")] == header[1:]
+    for h in header[1:]:
+        assert np.array_equal(np.asarray(r[h], dtype=float), expected[h]), h
+    assert r.attrs["units"]["d(theta)/d(pot4)"] == "deg per unit of pot4"
+    assert np.abs(expected["d(theta)/d(pot4)"]).max() > 0
+    with pytest.raises(patchboard.PatchError, match="keeps a value"):
+        patchboard.run(ROOT / "examples/textbook/triangle.yaml", sensitivity="rate")
+
+
 def test_a_bad_patch_raises_with_the_file_and_line(cli, tmp_path):
     path = tmp_path / "bad.yaml"
     path.write_text(BAD)

@@ -167,6 +167,7 @@ def run(
     method: Optional[str] = None,
     pots: str = "settings",
     halt_on_overload: bool = False,
+    sensitivity: Union[None, str, Sequence[str]] = None,
     as_frame: Optional[bool] = None,
 ):
     """Runs a patch as ``patchboard run`` does and gives the recorder's samples.
@@ -180,7 +181,14 @@ def run(
     ``t_end``, ``dt``, ``sample``, ``method`` (``"rk4"`` or ``"dopri"``) override the patch's
     ``run:`` defaults, as the CLI's options do. A run that diverges comes back with what it
     recorded, and ``attrs["diverged"]`` says where.
+
+    ``sensitivity`` names run inputs, parameters or pot dials (``--sensitivity``): for each,
+    columns ``d(PEN)/d(NAME)`` of how every pen moves with it, stepped beside the run (the
+    numbers the CLI writes with ``--sensitivity-csv``; units ``PEN's unit per unit of NAME``).
+    A name that is no number, or a patch the tangents do not follow, raises ``PatchError``; a
+    name along which the run has no derivative, ``RunError``.
     """
+    names = [sensitivity] if isinstance(sensitivity, str) else list(sensitivity or [])
     r = _native.run(
         _path(patch),
         _mods(mods),
@@ -191,6 +199,7 @@ def run(
         method=method,
         pots=pots,
         halt_on_overload=bool(halt_on_overload),
+        sensitivity=[str(n) for n in names],
     )
     columns: Dict[str, np.ndarray] = {"t": r["t"]}
     units = {"t": "s"}
@@ -201,7 +210,12 @@ def run(
         units[p["id"]] = p["unit"]
         labels[p["id"]] = p["label"]
         full_scale[p["id"]] = p["full_scale"]
-    attrs = {k: v for k, v in r.items() if k not in ("t", "pens")}
+    for d in r["sensitivities"]:
+        column = f"d({d['pen']})/d({d['name']})"
+        columns[column] = d["values"]
+        units[column] = f"{d['unit']} per unit of {d['name']}"
+        labels[column] = column
+    attrs = {k: v for k, v in r.items() if k not in ("t", "pens", "sensitivities")}
     attrs.update(units=units, labels=labels, full_scale=full_scale)
     return _table(columns, attrs, as_frame)
 
