@@ -149,12 +149,41 @@ fn through_the_steering_gears_switches_and_stops_the_tangents_are_the_runs_diffe
     }
 }
 
+/// ẋ = −k·c with c a comparator on u − 0.5 and u a step from 0 to 1 at t = 1: x = k·t, then
+/// k·(2 − t), so ∂x/∂k = t, then 2 − t. The comparator turns because the command jumps, at an
+/// instant no parameter moves: no jump of the tangent. An AND of that comparator and another
+/// on x − 0.3 turns on with the command (t = 1) and off where x falls through 0.3 (t = 1.4):
+/// its own event function, its least input, is read there.
+#[test]
+fn a_switch_a_command_turns_does_not_move_and_a_gate_follows_its_inputs() {
+    let m = inline(
+        "inputs: {k: {default: 0.5}, u: {default: {steps: [[1, 1]]}}}\ncomponents:\n  cmd: {kind: command, input: u}\n  half: {kind: constant, value: -0.5}\n  c: {kind: comparator, inputs: [cmd, half]}\n  p: {kind: pot, input: c, expression: k}\n  x: {kind: integrator, inputs: [p]}\n  x3: {kind: constant, value: -0.3}\n  c2: {kind: comparator, inputs: [x, x3]}\n  g: {kind: and, inputs: [c, c2]}\npens: [{id: x, signal: x}, {id: g, signal: g}]\n",
+    );
+    let cfg = RunConfig { t_end: 3.0, dt: 1e-2, sample: 0.05, ..RunConfig::default() };
+    let r = m.run_sensitive(&cfg, &["k"]).unwrap();
+    let rec = r.sensitivities[0].recording.as_ref().unwrap_or_else(|e| panic!("{e}"));
+    let tan = rec.column("x").unwrap();
+    for (t, d) in r.run.recording.t.iter().zip(&tan) {
+        let want = if *t <= 1.0 { *t } else { 2.0 - t };
+        assert!((d - want).abs() < 1e-6, "t = {t}: ∂x/∂k = {d}, want {want}");
+    }
+    assert!(r.run.events.iter().any(|e| e.component == "g"), "{:?}", r.run.events);
+}
+
 #[test]
 fn what_the_tangents_cannot_follow_is_refused_and_named() {
     let triangle = load("examples/textbook/triangle.yaml");
     let cfg = RunConfig { t_end: 1.0, ..RunConfig::default() };
     match triangle.run_sensitive(&cfg, &["rate"]) {
         Err(SensitivityError::Unsupported(why)) => assert!(why.contains("`peak`"), "{why}"),
+        other => panic!("{other:?}"),
+    }
+    // A switch on an analog control jumps where the run locates nothing.
+    let analog = inline(
+        "inputs: {k: {default: 0.5}}\ncomponents:\n  one: {kind: constant, value: 1}\n  p: {kind: pot, input: one, expression: k}\n  sw: {kind: switch, control: x, positive: p}\n  x: {kind: integrator, inputs: [p, sw], ic: 0.5}\npens: [{id: x, signal: x}]\n",
+    );
+    match analog.run_sensitive(&cfg, &["k"]) {
+        Err(SensitivityError::Unsupported(why)) => assert!(why.contains("`sw` jumps"), "{why}"),
         other => panic!("{other:?}"),
     }
     let m = spring();

@@ -150,7 +150,8 @@ fn figure4_patch_reproduces_equations_1_to_13() {
         for &order in case.orders {
             for speed in [1.0, 0.6, 0.25] {
                 let w = worst(order, speed, case);
-                let spread = conditioning(order, speed, case);
+                // Never beyond 1e-5 of full scale, however ill-conditioned the run.
+                let spread = conditioning(order, speed, case).min(1e-5);
                 let bad = w.iter().any(|&e| e > 1e-6 + spread);
                 failed |= bad;
                 report.push_str(&format!(

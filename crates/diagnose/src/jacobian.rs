@@ -6,8 +6,10 @@
 //! instant moves, a difference of 1 % of a range reads a chord, not a slope.
 //!
 //! Where the engine takes no derivative (a lag on the reading, a patch that keeps values
-//! between instants, a switch without an event function, a parameter that moves a command's
-//! breakpoint) it is said why, and the caller takes differences of runs.
+//! between instants or jumps where nothing is located, a switch without an event function, a
+//! parameter that moves a command's breakpoint) the reason comes back instead, and the caller
+//! takes differences of runs (the fit does so silently: which Jacobians were exact is not yet
+//! in the report).
 
 use crate::catalogue::Effect;
 use crate::model::{check, Model, SimError};
@@ -40,9 +42,6 @@ impl Model {
             Ok(p) => p,
             Err(why) => return Ok(Err(why)),
         };
-        // Each direction costs about what a run does (its own evaluations at every stage): a
-        // run and its n directions count as 1 + n simulations of it, as n + 1 runs would.
-        self.counted(per_run.iter().map(|cols| 1 + cols.len()).sum());
         let prior = self.prior_rows();
         let mut cols = Vec::with_capacity(values.len());
         for j in 0..values.len() {
@@ -52,7 +51,13 @@ impl Model {
                 .zip(&per_run)
                 .map(|(r, cols)| match cols.iter().find(|(c, _)| *c == j) {
                     Some((_, d)) => d.clone(),
-                    None => r.channels.iter().map(|(c, m)| (c.clone(), vec![0.0; m.len()])).collect(),
+                    // Nought on the channels a pen records, as a prediction has them.
+                    None => r
+                        .channels
+                        .iter()
+                        .filter(|(c, _)| self.machine().pens().any(|p| &p.id == *c))
+                        .map(|(c, m)| (c.clone(), vec![0.0; m.len()]))
+                        .collect(),
                 })
                 .collect();
             let mut col = crate::nuisance::tangent(ctx.runs, &dpred, ctx.scales, ctx.nuis);
@@ -101,7 +106,12 @@ impl Model {
         let (m, cfg, _) = self.set_up(&r.inputs(), &settings, &r.t, false, &r.name)?;
         let wrt: Vec<&str> = acting.iter().map(|(_, n)| *n).collect();
         let s = match m.run_sensitive(&cfg, &wrt) {
-            Ok(s) => s,
+            // Each direction costs about what a run does (its own evaluations at every stage):
+            // a run and its n directions count as 1 + n simulations of it, as n + 1 runs would.
+            Ok(s) => {
+                self.counted(1 + wrt.len());
+                s
+            }
             Err(SensitivityError::Run(e)) => return Err(SimError::Run { run: r.name.clone(), message: e.to_string() }),
             Err(e) => return Ok(Err(e.to_string())),
         };

@@ -132,14 +132,15 @@ pub(crate) fn run(sim: &mut RunInProgress, mut tangents: Option<&mut Tangents>) 
         sim.count_step(t_new, t_new - t)?;
         let hh = t_new - t;
         if let Some(tan) = tangents.as_deref_mut() {
-            tan.step(p, t, hh, &x0, &sim.w.k, &x1, &f1, &sim.w.v, &sim.modes, &sim.held, event);
+            tan.step(p, t, t_new, &x0, &sim.w.k, &x1, &f1, &sim.w.v, &sim.modes, &sim.held, event);
         }
         let f0 = &sim.w.k[0];
         sim.tape.segment(p, &sim.modes, &sim.held, beta, t, t_new, &|theta, out| {
             hermite(hh, theta, &x0, f0, &x1, &f1, out)
         });
         std::mem::swap(&mut sim.x, &mut x1);
-        let on_landing = !event && lands;
+        // A change located at the very end of a step that lands lands all the same.
+        let on_landing = lands && t_new >= t1;
         // The end's rates are the next step's first stage unless a command jumps here.
         std::mem::swap(&mut sim.w.k[0], &mut f1);
         let t_step = t;
@@ -153,7 +154,8 @@ pub(crate) fn run(sim: &mut RunInProgress, mut tangents: Option<&mut Tangents>) 
             // The signals now were evaluated again on the pieces here after a change, else they
             // are the step end's.
             let piece = if event || on_landing { t } else { t_step };
-            tan.instant(p, t, piece, before.as_ref(), &sim.x, &sim.w.v, &sim.w.k[0], &sim.modes, &sim.held);
+            let plain = settled && !on_landing;
+            tan.instant(p, t, piece, before.as_ref(), plain, &sim.x, &sim.w.v, &sim.w.k[0], &sim.modes, &sim.held);
         }
         if halt || sim.diverged().is_some() {
             return Ok((t, true));

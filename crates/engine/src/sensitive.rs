@@ -88,13 +88,14 @@ impl Machine {
     /// Runs the machine as [`Machine::run`] does (the same recording, to the bit) and, for
     /// each name of `wrt`, how every pen moves with it. RK4 only; a patch that keeps values
     /// between instants (track-holds, sample-holds, backlashes, delays, integrators' IC
-    /// controls) is refused, saying which.
+    /// controls) or jumps where nothing is located (a switch on an analog control, a staircase,
+    /// a sign function) is refused, saying which.
     pub fn run_sensitive(&self, cfg: &RunConfig, wrt: &[&str]) -> Result<SensitiveRun, SensitivityError> {
         cfg.validate()?;
         if cfg.method != Method::Rk4 {
             return Err(SensitivityError::Unsupported("they are stepped with RK4 (method: rk4)".into()));
         }
-        if let Some(why) = self.kept_between_instants() {
+        if let Some(why) = self.not_followed() {
             return Err(SensitivityError::Unsupported(why));
         }
         let mut at = Vec::with_capacity(wrt.len());
@@ -121,7 +122,7 @@ impl Machine {
             Tangents::new(self, cfg, &at).map_err(|(name, why)| SensitivityError::Setting { name, why })?;
         let mut sim = RunInProgress::new(self, cfg);
         let halted = sim.start();
-        tangents.instant(&self.program, 0.0, 0.0, None, &sim.x, &sim.w.v, &sim.w.k[0], &sim.modes, &sim.held);
+        tangents.instant(&self.program, 0.0, 0.0, None, false, &sim.x, &sim.w.v, &sim.w.k[0], &sim.modes, &sim.held);
         let (t, halted) = if halted { (0.0, true) } else { crate::rk4::run(&mut sim, Some(&mut tangents))? };
         let run = sim.finish(t, halted);
         let chattered = run.chattered.map(|(t, _)| {
@@ -143,17 +144,32 @@ impl Machine {
         Ok(SensitiveRun { run, sensitivities })
     }
 
-    /// What keeps a value between instants, which the tangents do not follow: the components
-    /// named, or `None`.
-    fn kept_between_instants(&self) -> Option<String> {
+    /// What the tangents do not follow, the components named: a value kept between instants,
+    /// or an output that jumps where the run locates nothing (a switch on an analog control, a
+    /// staircase), across which a difference quotient would read the jump. `None`: nothing.
+    fn not_followed(&self) -> Option<String> {
         let p = &self.program;
-        let mut ids: Vec<&str> = p.holders.iter().map(|s| self.id(*s)).collect();
-        ids.extend(p.states.iter().filter(|(_, i)| i.ic_control.is_some()).map(|(s, _)| self.id(*s)));
-        (!ids.is_empty()).then(|| {
-            format!(
+        let mut kept: Vec<&str> = p.holders.iter().map(|s| self.id(*s)).collect();
+        kept.extend(p.states.iter().filter(|(_, i)| i.ic_control.is_some()).map(|(s, _)| self.id(*s)));
+        if !kept.is_empty() {
+            return Some(format!(
                 "`{}` {} a value from instant to instant (a held value, a history, an IC control), which the tangents do not follow",
-                ids.join("`, `"),
-                if ids.len() == 1 { "keeps" } else { "keep" }
+                kept.join("`, `"),
+                if kept.len() == 1 { "keeps" } else { "keep" }
+            ));
+        }
+        let switched = |t: &crate::signal::Term| p.ops.iter().any(|(s, op)| *s == t.src && op.switched());
+        let jumps: Vec<&str> = p
+            .ops
+            .iter()
+            .filter(|(_, op)| op.jumps_across().is_some_and(|on| on.is_empty() || !on.iter().all(switched)))
+            .map(|(s, _)| self.id(*s))
+            .collect();
+        (!jumps.is_empty()).then(|| {
+            format!(
+                "`{}` {} where the run locates no change (on an analog signal, not a comparator's or relay's output), which the tangents do not follow",
+                jumps.join("`, `"),
+                if jumps.len() == 1 { "jumps" } else { "jump" }
             )
         })
     }

@@ -14,8 +14,10 @@
 //! with every mode held as the run holds it: the difference quotient CVODES takes for a
 //! sensitivity right-hand side (Hindmarsh et al., ACM TOMS 31, 2005, §3.2), here along the
 //! tangent itself, so that the state moves by what p + δ would move it. The modes are the
-//! run's, so the tangent never straddles a switch; it is the derivative of the discrete
-//! solution the run records, to the quotient's ~1e-8. At a located mode change the instant
+//! run's, so the tangent never straddles a switch; between located changes it is the
+//! derivative of the discrete solution the run records, to the quotient's ~1e-8 (on a step
+//! that ends on a change, its last stage and end are differenced a thousandth of the step
+//! before it, and after it the rates a sliver past it: see [`Last`]). At a located mode change the instant
 //! τ of the switch moves with p; with g the guard's event function ([`Guard::margin`]) the
 //! tangent jumps by the saltation of hybrid systems (Hiskens & Pai, IEEE TCAS-I 47, 2000):
 //!
@@ -156,7 +158,7 @@ impl Tangents {
         &mut self,
         p: &Program,
         t: f64,
-        h: f64,
+        t1: f64,
         x0: &[f64],
         k: &[Vec<f64>],
         x1: &[f64],
@@ -166,6 +168,7 @@ impl Tangents {
         held: &[f64],
         event: bool,
     ) {
+        let h = t1 - t;
         self.v_end.copy_from_slice(v1);
         self.f_end.copy_from_slice(f1);
         self.piece = t;
@@ -178,19 +181,19 @@ impl Tangents {
         }
         if event {
             p.rates(t + h - back, t, &self.x4, &mut self.sv, &mut self.f4, modes, held);
-            p.rates(t + h - back, t, &self.sx, &mut self.sv, &mut self.sdx, modes, held);
+            p.rates(t1 - back, t, &self.sx, &mut self.sv, &mut self.sdx, modes, held);
         } else {
             self.f4.copy_from_slice(&k[3]);
             self.sdx.copy_from_slice(f1);
         }
-        let last = Last { back, x4: &self.x4, f4: &self.f4, x1: &self.sx, f1: &self.sdx };
+        let last = Last { back, t1, x4: &self.x4, f4: &self.f4, xe: &self.sx, fe: &self.sdx };
         for d in self.dirs.iter_mut().filter(|d| d.failed.is_none()) {
             d.step(t, h, x0, k, &last, modes, held);
         }
         // The samples inside: the run's state and signals from its interpolant, once for all.
         let beta = p.time_scale;
         let Some(first) = self.dirs.first() else { return };
-        for ts in first.tape.due_inside(beta, t + h) {
+        for ts in first.tape.due_inside(beta, t1) {
             let theta = ((ts * beta - t) / h).clamp(0.0, 1.0);
             hermite(h, theta, x0, &k[0], x1, f1, &mut self.sx);
             p.eval(ts * beta, t, &self.sx, &mut self.sv, &mut self.sdx, modes, held);
@@ -217,8 +220,9 @@ impl Tangents {
 
     /// At the instant the run has reached, machine time `t`: state `x`, signals `v` and rates
     /// `k0` under `modes` (evaluated on the pieces of `piece`). `before`: the modes held through
-    /// the step, when it ended on a located mode change, across which each tangent jumps. Then
-    /// every tangent's rate and the pens' sensitivities due now.
+    /// the step, when it ended on a located mode change, across which each tangent jumps;
+    /// `plain`: the step ended on neither a change nor a landing, its modes checked. Then every
+    /// tangent's rate and the pens' sensitivities due now.
     #[allow(clippy::too_many_arguments)]
     pub fn instant(
         &mut self,
@@ -226,6 +230,7 @@ impl Tangents {
         t: f64,
         piece: f64,
         before: Option<&Modes>,
+        plain: bool,
         x: &[f64],
         v: &[f64],
         k0: &[f64],
@@ -237,9 +242,9 @@ impl Tangents {
         if let Some(before) = before.filter(|b| *b != modes) {
             self.jump(p, t, before, x, k0, modes, held);
         }
-        // The common instant, nothing changed and the pieces those of the step's end: its
-        // evaluation there is the tangent's rate and signals now.
-        let reuse = std::mem::take(&mut self.settled) && before.is_none() && piece == self.piece;
+        // The common instant (`plain`: no change, no landing, the modes checked), on the pieces
+        // of the step's end: its evaluation there is the tangent's rate and signals now.
+        let reuse = plain && std::mem::take(&mut self.settled) && piece == self.piece;
         for d in &mut self.dirs {
             if reuse && d.failed.is_none() {
                 quotient(&mut d.dv, &d.ve, v, d.delta);
@@ -277,31 +282,37 @@ impl Tangents {
         let eta0 = 1e-6 * self.h0;
         let ahead = Ahead { p, t, piece: self.piece, x, f: &self.f_end, before, after, held };
         ahead.at(eta0, &mut self.sx, &mut self.sv, &mut self.sdx);
-        let Some((trigger, g0, _)) = self.trigger(p, x, before, after) else {
+        let Some((trigger, g0, g1)) = self.trigger(p, x, before, after) else {
             let why = format!("at t = {:.6} s {}", t / p.time_scale, self.unmeasured(before, after));
             for d in &mut self.dirs {
                 d.failed.get_or_insert_with(|| why.clone());
             }
             return;
         };
+        if g0.abs() >= (g1 - g0).abs() {
+            // Not a crossing: a command's jump at a breakpoint turned it, and the breakpoint
+            // does not move with any direction (one that moves it has no derivative): dτ = 0.
+            self.dirs.iter_mut().for_each(|d| d.lead = eta0);
+            return;
+        }
         for d in self.dirs.iter_mut().filter(|d| d.failed.is_none()) {
             // Far enough past the instant that this direction's own crossing lies behind too.
-            let mut eta = eta0;
-            let mut dtau = f64::NAN;
+            let (mut eta, mut dtau) = (eta0, None);
             for _ in 0..4 {
                 dtau = ahead.dtau(d, trigger, g0, eta, (&mut self.sx, &mut self.sv, &mut self.sdx));
-                if !dtau.is_finite() || 4.0 * (d.delta * dtau).abs() <= eta {
-                    break;
+                match dtau {
+                    Some(dt) if dt.is_finite() && 4.0 * (d.delta * dt).abs() > eta => eta = 16.0 * (d.delta * dt).abs(),
+                    _ => break,
                 }
-                eta = 16.0 * (d.delta * dtau).abs();
             }
-            if !dtau.is_finite() || (dtau * d.delta).abs() > self.h0 {
+            let dtau = dtau.filter(|dt| dt.is_finite() && 4.0 * (d.delta * dt).abs() <= eta);
+            let Some(dtau) = dtau.filter(|dt| (dt * d.delta).abs() <= self.h0) else {
                 d.failed = Some(format!(
                     "at t = {:.6} s the switch grazes (its event function barely crosses zero): the instant does not move smoothly with it",
                     t / p.time_scale
                 ));
                 continue;
-            }
+            };
             for ((s, fb), fa) in d.s.iter_mut().zip(&self.f_end).zip(f_after) {
                 *s += (fb - fa) * dtau;
             }
@@ -313,7 +324,8 @@ impl Tangents {
     /// The mode change that made the event, with its event function at the instant and just
     /// past it (`sv`): of those that changed and have one, the one that crosses zero soonest
     /// along the flow. One that turned because another did (a comparator on a rate held at
-    /// nought while stuck) does not cross at all.
+    /// nought while stuck) does not cross at all; one that a command's jump turned stands well
+    /// past its zero already.
     fn trigger(&self, p: &Program, x: &[f64], before: &Modes, after: &Modes) -> Option<(Trigger, f64, f64)> {
         let switches =
             (0..before.switches.len()).filter(|&k| before.switches[k] != after.switches[k]).map(Trigger::Switch);
@@ -323,7 +335,8 @@ impl Tangents {
             .filter_map(|tr| {
                 let g0 = margin(p, tr, x, &self.v_end, before, after)?;
                 let g1 = margin(p, tr, &self.sx, &self.sv, before, after)?;
-                (g1 != g0).then_some((tr, g0, g1, (g0 / (g1 - g0)).abs()))
+                let soon = if g1 != g0 { (g0 / (g1 - g0)).abs() } else { f64::INFINITY };
+                Some((tr, g0, g1, soon))
             })
             .min_by(|a, b| a.3.total_cmp(&b.3))
             .map(|(tr, g0, g1, _)| (tr, g0, g1))
@@ -364,10 +377,10 @@ impl Dir {
         let [dk2, dk3, dk4] = &self.dk;
         for j in 0..x0.len() {
             self.s1[j] = self.s[j] + h / 6.0 * (self.ds[j] + 2.0 * (dk2[j] + dk3[j]) + dk4[j]);
-            self.xt[j] = last.x1[j] + dl * self.s1[j];
+            self.xt[j] = last.xe[j] + dl * self.s1[j];
         }
-        self.p.eval(t + h - last.back, t, &self.xt, &mut self.ve, &mut self.kt, modes, held);
-        quotient(&mut self.ds1, &self.kt, last.f1, dl);
+        self.p.eval(last.t1 - last.back, t, &self.xt, &mut self.ve, &mut self.kt, modes, held);
+        quotient(&mut self.ds1, &self.kt, last.fe, dl);
     }
 }
 
@@ -394,7 +407,7 @@ impl Ahead<'_> {
     }
 
     /// How direction `d` moves the instant: dτ = −(∂g along it)/ġ, both read `eta` past the
-    /// instant (`g0`: the event function at it).
+    /// instant (`g0`: the event function at it); `None` where the event function is not read.
     fn dtau(
         &self,
         d: &mut Dir,
@@ -402,28 +415,29 @@ impl Ahead<'_> {
         g0: f64,
         eta: f64,
         scratch: (&mut [f64], &mut [f64], &mut [f64]),
-    ) -> f64 {
+    ) -> Option<f64> {
         let (x, v, dx) = scratch;
         self.at(eta, x, v, dx);
-        let g1 = margin(self.p, trigger, x, v, self.before, self.after).unwrap_or(0.0);
+        let g1 = margin(self.p, trigger, x, v, self.before, self.after)?;
         for ((xt, x), s) in d.xt.iter_mut().zip(x.iter()).zip(&d.s) {
             *xt = x + d.delta * s;
         }
         d.p.eval(self.t + eta, self.piece, &d.xt, &mut d.vt, &mut d.kt, self.before, self.held);
-        let dg = (margin(&d.p, trigger, &d.xt, &d.vt, self.before, self.after).unwrap_or(0.0) - g1) / d.delta;
-        -dg / ((g1 - g0) / eta)
+        let dg = (margin(&d.p, trigger, &d.xt, &d.vt, self.before, self.after)? - g1) / d.delta;
+        Some(-dg / ((g1 - g0) / eta))
     }
 }
 
 /// Where a step's last stage and end are differenced: `back` (machine time) before the
-/// located change the step ends on (nought for any other step), the run's states and rates
-/// there.
+/// located change the step ends on at `t1` (nought for any other step), the run's states and
+/// rates there (the last stage's, the end's).
 struct Last<'a> {
     back: f64,
+    t1: f64,
     x4: &'a [f64],
     f4: &'a [f64],
-    x1: &'a [f64],
-    f1: &'a [f64],
+    xe: &'a [f64],
+    fe: &'a [f64],
 }
 
 /// `out = (a − b) / δ`, element by element.

@@ -112,6 +112,19 @@ pub trait Component: Debug + Send + Sync + Object {
         None
     }
 
+    /// The inputs across whose sign the output jumps while every mode is held (a switch's
+    /// control, the input of a sign function or of a staircase), `None` for a block whose output is
+    /// continuous in its inputs. A run locates such a jump only where the input is itself a
+    /// switch's output ([`Component::switched`]); elsewhere a run's sensitivities refuse it.
+    fn jumps_across(&self) -> Option<Vec<Term>> {
+        None
+    }
+
+    /// Whether the output is a switch's, changing only at located instants.
+    fn switched(&self) -> bool {
+        false
+    }
+
     /// Claims what the block needs of the program (switches, held values, watched input
     /// ranges, breakpoints) and remembers where they are; `signal` is its own output.
     fn lower(&mut self, _signal: u32, _l: &mut Lowering) {}
@@ -188,10 +201,10 @@ pub trait Guard: Debug + Send + Sync + GuardObject {
 
     /// The event function of the switch away from `now`: a number of the signals `v` that
     /// passes through zero where [`Guard::decide`] turns (a comparator's sum, a relay's sum
-    /// less the threshold it would cross), from which a run's sensitivities take how the
-    /// instant of a switch moves with a parameter. `None` for a guard that turns only when
-    /// another switch does (a gate, a flip-flop): no derivative is taken across its switch
-    /// alone.
+    /// less the threshold it would cross, a gate's least or greatest input), from which a
+    /// run's sensitivities take how the instant of a switch moves with a parameter. `None` for
+    /// a guard that turns only when another switch does (a flip-flop): no derivative is taken
+    /// across its switch alone.
     fn margin(&self, _v: &[f64], _now: f64) -> Option<f64> {
         None
     }
@@ -238,6 +251,9 @@ impl<G: Decides> Component for Switched<G> {
     }
     fn can_overload(&self) -> bool {
         false
+    }
+    fn switched(&self) -> bool {
+        true
     }
     fn lower(&mut self, signal: u32, l: &mut Lowering) {
         self.slot = l.switch(signal, Box::new(self.guard.clone()));

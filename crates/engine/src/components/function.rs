@@ -101,6 +101,9 @@ impl Component for FunctionGenerator {
     fn inputs_mut(&mut self) -> Vec<&mut Term> {
         vec![&mut self.input]
     }
+    fn jumps_across(&self) -> Option<Vec<Term>> {
+        matches!(self.function, Function::Sign).then(|| vec![self.input])
+    }
     fn lower(&mut self, signal: u32, l: &mut Lowering) {
         if let Some((lo, hi)) = self.function.range() {
             l.range(signal, self.input, lo, hi);

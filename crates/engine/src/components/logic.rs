@@ -68,10 +68,15 @@ impl Guard for Logic {
     fn decide(&self, v: &[f64], _: f64) -> f64 {
         decide(self.gate, &self.inputs, v)
     }
-    /// The input nearest its sign's change: the one whose crossing turns the gate (a gate on
-    /// comparators' ±1 levels turns only when they do, and they are the cause).
+    /// The gate's truth as a number positive exactly when it holds: the least input (and),
+    /// the greatest (or), the input (not). A gate on comparators' ±1 levels turns only when
+    /// they do, and they are the cause.
     fn margin(&self, v: &[f64], _: f64) -> Option<f64> {
-        self.inputs.iter().map(|t| t.read(v)).min_by(|a, b| a.abs().total_cmp(&b.abs()))
+        let u = self.inputs.iter().map(|t| t.read(v));
+        match self.gate {
+            Gate::And => u.reduce(f64::min),
+            Gate::Or | Gate::Not => u.reduce(f64::max),
+        }
     }
     fn layout(&self, w: &mut Walk) {
         w.shape(self.gate);

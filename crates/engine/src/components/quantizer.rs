@@ -39,6 +39,10 @@ impl Component for Quantizer {
     fn value(&self, at: &At) -> f64 {
         self.step * (self.input.read(at.v) / self.step).round_ties_even()
     }
+    /// At every half step of the input, not at its sign alone: never located.
+    fn jumps_across(&self) -> Option<Vec<Term>> {
+        Some(Vec::new())
+    }
     fn inline(&self) -> bool {
         true
     }

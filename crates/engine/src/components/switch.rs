@@ -29,6 +29,9 @@ impl Component for Switch {
     fn inputs_mut(&mut self) -> Vec<&mut Term> {
         [Some(&mut self.control), Some(&mut self.positive), self.negative.as_mut()].into_iter().flatten().collect()
     }
+    fn jumps_across(&self) -> Option<Vec<Term>> {
+        Some(vec![self.control])
+    }
     fn inline(&self) -> bool {
         true
     }
