@@ -52,10 +52,9 @@ pub(crate) fn run(sim: &mut RunInProgress, mut tangents: Option<&mut Tangents>) 
     let mut landing = landings.next(0.0);
     let mut grid: u64 = 1;
     let n = p.state_count();
-    let (mut x0, mut x1, mut f1, mut xe, mut dxe) =
-        (vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]);
-    // The bisection's own signals: `w.v` keeps those of the step's end for the instant.
-    let mut ve = vec![0.0; p.signal_count()];
+    let (mut x0, mut x1, mut f1) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+    let mut scratch =
+        Scratch { xe: vec![0.0; n], dxe: vec![0.0; n], ve: vec![0.0; p.signal_count()], live: p.blank_modes() };
     let mut live = p.blank_modes();
     let mut t = 0.0;
     let mut events_this_step = 0usize;
@@ -78,46 +77,8 @@ pub(crate) fn run(sim: &mut RunInProgress, mut tangents: Option<&mut Tangents>) 
         let (differs, mut within) = p.end(t1, t, &x1, &mut sim.w.v, &mut f1, &sim.modes, &sim.held, &mut live);
         let changes = check_modes && differs;
         let (t_new, event) = if changes {
-            // The first θ at which the interpolated state calls for other modes.
-            let (mut lo, mut hi) = (0.0f64, 1.0f64);
-            while (hi - lo) * h > tol {
-                let mid = 0.5 * (lo + hi);
-                hermite(h, mid, &x0, &sim.w.k[0], &x1, &f1, &mut xe);
-                p.eval(t + mid * h, t, &xe, &mut ve, &mut dxe, &sim.modes, &sim.held);
-                if p.live(&xe, &ve, &sim.modes, &mut live) {
-                    hi = mid;
-                } else {
-                    lo = mid;
-                }
-            }
-            let mut te = if hi >= 1.0 { t1 } else { t + hi * h };
-            if te < t1 {
-                // Taken again by RK4 to the instant found: the stages are those of the shorter step.
-                step(p, staged, t, te - t, &x0, &mut x1, &mut sim.w, &sim.modes, &sim.held);
-                p.clamp(&mut x1);
-                let (confirmed, w) = p.end(te, t, &x1, &mut sim.w.v, &mut f1, &sim.modes, &sim.held, &mut live);
-                within = w;
-                if !confirmed {
-                    // The interpolant crossed where the method's own solution does not (a cubic's
-                    // lobe below a state resting at nought): the instant is sought again on RK4's
-                    // solution itself, from there to the step's end, where it does call for them.
-                    let (mut lo, mut hi) = (hi, 1.0f64);
-                    while (hi - lo) * h > tol {
-                        let mid = 0.5 * (lo + hi);
-                        step(p, staged, t, mid * h, &x0, &mut x1, &mut sim.w, &sim.modes, &sim.held);
-                        p.clamp(&mut x1);
-                        if p.end(t + mid * h, t, &x1, &mut sim.w.v, &mut f1, &sim.modes, &sim.held, &mut live).0 {
-                            hi = mid;
-                        } else {
-                            lo = mid;
-                        }
-                    }
-                    te = if hi >= 1.0 { t1 } else { t + hi * h };
-                    step(p, staged, t, te - t, &x0, &mut x1, &mut sim.w, &sim.modes, &sim.held);
-                    p.clamp(&mut x1);
-                    within = p.end(te, t, &x1, &mut sim.w.v, &mut f1, &sim.modes, &sim.held, &mut live).1;
-                }
-            }
+            let at = Span { t, h, t1, tol, staged };
+            let te = locate(sim, &at, &x0, (&mut x1, &mut f1), &mut scratch, &mut within);
             events_this_step += 1;
             if events_this_step > MAX_EVENTS_PER_STEP {
                 // Chattering: finish this grid step as a fixed-step machine would.
@@ -165,4 +126,78 @@ pub(crate) fn run(sim: &mut RunInProgress, mut tangents: Option<&mut Tangents>) 
         }
     }
     Ok((t, false))
+}
+
+/// A step being taken: from machine time `t`, of `h`, to `t1`; `tol` the location's
+/// tolerance (machine time); `staged`: its stages kept for the tangents.
+#[derive(Clone, Copy)]
+struct Span {
+    t: f64,
+    h: f64,
+    t1: f64,
+    tol: f64,
+    staged: bool,
+}
+
+/// The bisection's own state, signals and modes (`w.v` keeps those of the step's end for the
+/// instant).
+struct Scratch {
+    xe: Vec<f64>,
+    dxe: Vec<f64>,
+    ve: Vec<f64>,
+    live: Modes,
+}
+
+/// The first θ in (lo, hi] of a step of `h` at which `calls(θ)` holds, to `tol` (machine time):
+/// `hi` when it holds nowhere before.
+fn bisect(mut lo: f64, mut hi: f64, h: f64, tol: f64, mut calls: impl FnMut(f64) -> bool) -> f64 {
+    while (hi - lo) * h > tol {
+        let mid = 0.5 * (lo + hi);
+        if calls(mid) {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+    }
+    hi
+}
+
+/// The instant within the step at which its state first calls for other modes, the step taken
+/// again by RK4 to it (`x1`, `f1`, `sim.w` and `within` then are the instant's). Found on the
+/// step's cubic Hermite interpolant; where RK4's own solution there does not call for the
+/// change (a cubic's lobe below a state resting at nought), sought again on RK4's solution
+/// itself, from there to the step's end, where it does.
+fn locate(
+    sim: &mut RunInProgress,
+    at: &Span,
+    x0: &[f64],
+    (x1, f1): (&mut Vec<f64>, &mut Vec<f64>),
+    s: &mut Scratch,
+    within: &mut Option<bool>,
+) -> f64 {
+    let (p, Span { t, h, t1, tol, staged }) = (sim.p, *at);
+    let Scratch { xe, dxe, ve, live } = s;
+    let hi = bisect(0.0, 1.0, h, tol, |theta| {
+        hermite(h, theta, x0, &sim.w.k[0], x1, f1, xe);
+        p.eval(t + theta * h, t, xe, ve, dxe, &sim.modes, &sim.held);
+        p.live(xe, ve, &sim.modes, live)
+    });
+    if hi >= 1.0 {
+        return t1;
+    }
+    // Taken again by RK4 to the instant found: the stages are those of the shorter step.
+    let mut retake = |te: f64, sim: &mut RunInProgress, x1: &mut Vec<f64>, f1: &mut Vec<f64>| {
+        step(p, staged, t, te - t, x0, x1, &mut sim.w, &sim.modes, &sim.held);
+        p.clamp(x1);
+        p.end(te, t, x1, &mut sim.w.v, f1, &sim.modes, &sim.held, live)
+    };
+    let (confirmed, w) = retake(t + hi * h, sim, x1, f1);
+    *within = w;
+    if confirmed {
+        return t + hi * h;
+    }
+    let hi = bisect(hi, 1.0, h, tol, |theta| retake(t + theta * h, sim, x1, f1).0);
+    let te = if hi >= 1.0 { t1 } else { t + hi * h };
+    *within = retake(te, sim, x1, f1).1;
+    te
 }
