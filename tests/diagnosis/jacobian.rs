@@ -1,7 +1,7 @@
 //! The Jacobian of a model's residuals from the engine's sensitivities, against central
 //! differences of the residuals themselves: a hypothesis's parameter and a pot's dial on the
 //! steering gear (switches, stops, stick–slip), through the nuisances a rig makes the fit
-//! solve (an offset per run and channel, a drift per run).
+//! solve (an offset per run and channel with a drift per run, or one offset per channel).
 
 use super::{recordings, rig, three};
 use crate::support::{load, patches};
@@ -23,19 +23,23 @@ fn the_residuals_jacobian_from_sensitivities_is_their_central_differences() {
     let model = Model::new(&base, &[damping, Arc::new(Hypothesis::pot("pot4", dial))], &opts).unwrap();
     let scales: BTreeMap<String, f64> =
         [("theta", 35.0), ("theta_dot", 10.0), ("p_l", 3000.0)].into_iter().map(|(c, s)| (c.to_string(), s)).collect();
-    let nuis = Nuisances { offsets: Offsets::PerRun, drift: Drift::On };
-    let ctx = Context { runs: &set.runs, scales: &scales, nuis, validation: &[], sigma: 0.01 };
     let values = vec![3.0e4, dial * 0.97];
-    let exact = model.jacobian(ctx, &values).unwrap().unwrap_or_else(|why| panic!("{why}"));
-    for (j, p) in model.params().iter().enumerate() {
-        let h = 1e-6 * (p.hi - p.lo);
-        let at = |d: f64| {
-            let mut v = values.clone();
-            v[j] += d;
-            model.residuals(ctx, &v).unwrap()
-        };
-        let d = (at(h) - at(-h)) / (2.0 * h);
-        let gap = (exact.column(j) - &d).amax() / d.amax();
-        assert!(d.amax() > 0.0 && gap < 1e-5, "column {j}: {gap:e} of its largest entry apart");
+    for nuis in [
+        Nuisances { offsets: Offsets::PerRun, drift: Drift::On },
+        Nuisances { offsets: Offsets::Common, drift: Drift::Off },
+    ] {
+        let ctx = Context { runs: &set.runs, scales: &scales, nuis, validation: &[], sigma: 0.01 };
+        let exact = model.jacobian(ctx, &values).unwrap().unwrap_or_else(|why| panic!("{why}"));
+        for (j, p) in model.params().iter().enumerate() {
+            let h = 1e-6 * (p.hi - p.lo);
+            let at = |d: f64| {
+                let mut v = values.clone();
+                v[j] += d;
+                model.residuals(ctx, &v).unwrap()
+            };
+            let d = (at(h) - at(-h)) / (2.0 * h);
+            let gap = (exact.column(j) - &d).amax() / d.amax();
+            assert!(d.amax() > 0.0 && gap < 1e-5, "{nuis:?}, column {j}: {gap:e} of its largest entry apart");
+        }
     }
 }
