@@ -61,13 +61,7 @@ pub fn run<'py>(
             Err(SensitivityError::Run(e)) => return Err(failed(&e)),
             Err(e) => return Err(bad(e)),
         };
-        let missing: Vec<String> = s
-            .sensitivities
-            .iter()
-            .filter_map(|x| {
-                Some(format!("no sensitivity to `{}` on this run: {}", x.name, x.recording.as_ref().err()?))
-            })
-            .collect();
+        let missing = s.missing();
         if !missing.is_empty() {
             return Err(run_failed(missing.join("\n")));
         }

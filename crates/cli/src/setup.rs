@@ -160,9 +160,9 @@ pub fn run_sensitive(machine: &Machine, cfg: &RunConfig, names: &[String]) -> an
             return Err(Exit(2).into());
         }
     };
-    let missing: Vec<_> = s.sensitivities.iter().filter_map(|x| Some((&x.name, x.recording.as_ref().err()?))).collect();
-    for (name, why) in &missing {
-        errln!("error: no sensitivity to `{name}` on this run: {why}");
+    let missing = s.missing();
+    for m in &missing {
+        errln!("error: {m}");
     }
     if !missing.is_empty() {
         return Err(Exit(1).into());

@@ -32,7 +32,7 @@ impl Model {
     /// engine takes no derivative along some parameter.
     pub fn jacobian(&self, ctx: Context, values: &[f64]) -> Result<Exact, SimError> {
         let values = self.complete(values);
-        let names = match self.inputs() {
+        let names = match self.directions() {
             Ok(n) => n,
             Err(why) => return Ok(Err(why)),
         };
@@ -69,7 +69,7 @@ impl Model {
 
     /// The run input each parameter sets, with the run it is limited to; none when one acts
     /// on the reading (a lag), where the engine has nothing to differentiate.
-    fn inputs(&self) -> Result<Vec<(String, Option<String>)>, String> {
+    fn directions(&self) -> Result<Vec<(String, Option<String>)>, String> {
         let mut names = Vec::new();
         for h in &self.hypotheses {
             if matches!(h.effect, Effect::Lag(_)) {

@@ -42,6 +42,17 @@ pub struct Sensitivity {
     pub recording: Result<Recording, String>,
 }
 
+impl SensitiveRun {
+    /// What is said of each name along which this run has no derivative (none when every one
+    /// was taken).
+    pub fn missing(&self) -> Vec<String> {
+        let why = |s: &Sensitivity| {
+            Some(format!("no sensitivity to `{}` on this run: {}", s.name, s.recording.as_ref().err()?))
+        };
+        self.sensitivities.iter().filter_map(why).collect()
+    }
+}
+
 /// CSV of sensitivities that were all taken: `t`, then `d(PEN)/d(NAME)` for each name in turn
 /// and each pen, physical units per unit of the name; every number in its shortest exact form.
 pub fn write_sensitivities(sensitivities: &[Sensitivity], mut w: impl std::io::Write) -> std::io::Result<()> {
@@ -98,26 +109,7 @@ impl Machine {
         if let Some(why) = self.not_followed() {
             return Err(SensitivityError::Unsupported(why));
         }
-        let mut at = Vec::with_capacity(wrt.len());
-        for name in wrt {
-            let value = self.number(name).ok_or_else(|| SensitivityError::Setting {
-                name: name.to_string(),
-                why: match self.knob(name) {
-                    Some(_) => "it is a command signal, not a number".into(),
-                    None => {
-                        let names = self.knob_names();
-                        let file = &self.plan.patch.file;
-                        let hint =
-                            patchboard_patch::hint::unknown_name_help(file, name, names.iter().map(String::as_str));
-                        format!(
-                            "the patch has no run input, parameter or pot of that name{}",
-                            hint.map_or(String::new(), |h| format!(" ({h})"))
-                        )
-                    }
-                },
-            })?;
-            at.push((name.to_string(), value));
-        }
+        let at = self.numbers(wrt)?;
         let mut tangents =
             Tangents::new(self, cfg, &at).map_err(|(name, why)| SensitivityError::Setting { name, why })?;
         let mut sim = RunInProgress::new(self, cfg);
@@ -142,6 +134,24 @@ impl Machine {
             })
             .collect();
         Ok(SensitiveRun { run, sensitivities })
+    }
+
+    /// Each name of `wrt` with the number it is set to now; a name that is none refused.
+    fn numbers(&self, wrt: &[&str]) -> Result<Vec<(String, f64)>, SensitivityError> {
+        let refused = |name: &str| SensitivityError::Setting {
+            name: name.to_string(),
+            why: match self.knob(name) {
+                Some(_) => "it is a command signal, not a number".into(),
+                None => {
+                    let names = self.knob_names();
+                    let file = &self.plan.patch.file;
+                    let hint = patchboard_patch::hint::unknown_name_help(file, name, names.iter().map(String::as_str));
+                    let hint = hint.map_or(String::new(), |h| format!(" ({h})"));
+                    format!("the patch has no run input, parameter or pot of that name{hint}")
+                }
+            },
+        };
+        wrt.iter().map(|name| self.number(name).map(|v| (name.to_string(), v)).ok_or_else(|| refused(name))).collect()
     }
 
     /// What the tangents do not follow, the components named: a value kept between instants,

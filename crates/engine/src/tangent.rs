@@ -17,9 +17,10 @@
 //! run's, so the tangent never straddles a switch; between located changes it is the
 //! derivative of the discrete solution the run records, to the quotient's ~1e-8 (on a step
 //! that ends on a change, its last stage and end are differenced a thousandth of the step
-//! before it, and after it the rates a sliver past it: see [`Last`]). At a located mode change the instant
-//! τ of the switch moves with p; with g the guard's event function ([`Guard::margin`]) the
-//! tangent jumps by the saltation of hybrid systems (Hiskens & Pai, IEEE TCAS-I 47, 2000):
+//! before it, and after it the rates a sliver past it: `Last`, `Dir::lead`). At a located
+//! mode change the instant τ of the switch moves with p; with g the guard's event function
+//! ([`Guard::margin`]) the tangent jumps by the saltation of hybrid systems (Hiskens & Pai,
+//! IEEE TCAS-I 47, 2000):
 //!
 //! ```text
 //! dτ = −(∇g·s⁻ + ∂g/∂p) / ġ,    s⁺ = s⁻ + (f⁻ − f⁺)·dτ
@@ -80,8 +81,12 @@ pub(crate) struct Tangents {
     piece: f64,
     /// Whether the step just taken ended where nothing changed (its end's evaluations stand).
     settled: bool,
-    /// The grid step (machine time), the scale of the event's rate quotient.
+    /// The grid step (machine time), the most an instant may move with a direction.
     h0: f64,
+    /// How far past a located change its event function is read (machine time): a sliver of
+    /// the grid step, and far beyond the location's tolerance (the event function's value at
+    /// the instant), so that a crossing reads as one and a jump a command made does not.
+    eta0: f64,
     sx: Vec<f64>,
     sv: Vec<f64>,
     sdx: Vec<f64>,
@@ -138,6 +143,7 @@ impl Tangents {
             piece: 0.0,
             settled: false,
             h0: cfg.dt * p.time_scale,
+            eta0: (1e-6 * cfg.dt).max(1e-8 * cfg.t_end.max(1.0)) * p.time_scale,
             sx: vec![0.0; n],
             sv: vec![0.0; sig],
             sdx: vec![0.0; n],
@@ -190,12 +196,31 @@ impl Tangents {
         for d in self.dirs.iter_mut().filter(|d| d.failed.is_none()) {
             d.step(t, h, x0, k, &last, modes, held);
         }
-        // The samples inside: the run's state and signals from its interpolant, once for all.
-        let beta = p.time_scale;
+        self.inside(p, (t, t1), (x0, &k[0]), (x1, f1), modes, held);
+        for d in self.dirs.iter_mut().filter(|d| d.failed.is_none()) {
+            std::mem::swap(&mut d.s, &mut d.s1);
+            std::mem::swap(&mut d.ds, &mut d.ds1);
+        }
+        self.settled = !event;
+    }
+
+    /// The samples strictly inside the step from `t` to `t1` (machine time; the state and rate
+    /// at either end `x0`, `f0` and `x1`, `f1`): the run's state and signals from its
+    /// interpolant, once for every direction, each direction's from its tangent's.
+    fn inside(
+        &mut self,
+        p: &Program,
+        (t, t1): (f64, f64),
+        (x0, f0): (&[f64], &[f64]),
+        (x1, f1): (&[f64], &[f64]),
+        modes: &Modes,
+        held: &[f64],
+    ) {
+        let (beta, h) = (p.time_scale, t1 - t);
         let Some(first) = self.dirs.first() else { return };
         for ts in first.tape.due_inside(beta, t1) {
             let theta = ((ts * beta - t) / h).clamp(0.0, 1.0);
-            hermite(h, theta, x0, &k[0], x1, f1, &mut self.sx);
+            hermite(h, theta, x0, f0, x1, f1, &mut self.sx);
             p.eval(ts * beta, t, &self.sx, &mut self.sv, &mut self.sdx, modes, held);
             for d in &mut self.dirs {
                 if d.failed.is_none() {
@@ -204,18 +229,11 @@ impl Tangents {
                         *x = s + d.delta * *x;
                     }
                     d.p.eval(ts * beta, t, &d.xt, &mut d.vt, &mut d.kt, modes, held);
-                    for ((dv, a), b) in d.dv.iter_mut().zip(&d.vt).zip(&self.sv) {
-                        *dv = (a - b) / d.delta;
-                    }
+                    quotient(&mut d.dv, &d.vt, &self.sv, d.delta);
                 }
                 d.tape.push(ts, &d.dv);
             }
         }
-        for d in self.dirs.iter_mut().filter(|d| d.failed.is_none()) {
-            std::mem::swap(&mut d.s, &mut d.s1);
-            std::mem::swap(&mut d.ds, &mut d.ds1);
-        }
-        self.settled = !event;
     }
 
     /// At the instant the run has reached, machine time `t`: state `x`, signals `v` and rates
@@ -279,7 +297,7 @@ impl Tangents {
         // The event functions just past the instant, the modes still held. Past it, not
         // before: an event function may be flat on the side it comes from (a dead band's
         // output, nought until the band is left).
-        let eta0 = 1e-6 * self.h0;
+        let eta0 = self.eta0;
         let ahead = Ahead { p, t, piece: self.piece, x, f: &self.f_end, before, after, held };
         ahead.at(eta0, &mut self.sx, &mut self.sv, &mut self.sdx);
         let Some((trigger, g0, g1)) = self.trigger(p, x, before, after) else {
