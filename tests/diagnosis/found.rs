@@ -27,6 +27,10 @@ fn hidden_rate_damping_is_named_and_recovered() {
     let (lo, hi) = d.causes[0].intervals[0];
     assert!(lo < fitted && fitted < hi);
     assert!(d.gain > 0.2, "held-out gain {}", d.gain);
+    // The Jacobians at the optima: the engine's own where it takes them, and said why not
+    // where a lag acts on the reading (the recorder's lag among the hypotheses).
+    assert!(d.jacobians.exact > 0, "{:?}", d.jacobians);
+    assert!(d.jacobians.differenced.keys().any(|why| why.contains("lags the reading")), "{:?}", d.jacobians);
 }
 
 #[test]

@@ -236,6 +236,7 @@ impl Search<'_> {
             noise_estimates,
             nuisances: ctx.nuis,
             simulations: self.sims(),
+            jacobians: self.mopts.jacobians.lock().unwrap_or_else(|p| p.into_inner()).clone(),
             costs: self.costs.clone(),
             extended_hypotheses: x.chosen,
             skipped: self.skipped.lock().expect("not poisoned").clone(),

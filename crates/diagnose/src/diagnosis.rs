@@ -207,6 +207,8 @@ pub struct Diagnosis {
     pub nuisances: Nuisances,
     /// Simulations of the whole set the diagnosis took.
     pub simulations: f64,
+    /// How the Jacobians at the optima were taken (exactly, or by differences and why).
+    pub jacobians: crate::model::Jacobians,
     /// The running count after each stage: (stage, simulations of the set so far).
     pub costs: Vec<(String, f64)>,
     /// The hypotheses of the extended patch, in the order of `extended.values`.

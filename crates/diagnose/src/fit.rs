@@ -58,9 +58,12 @@ impl LeastSquares for Posed<'_> {
     fn residuals(&self, values: &[f64]) -> Option<DVector<f64>> {
         self.model.residuals(self.ctx, values).ok()
     }
-    /// From the engine's sensitivities, where it takes them (`jacobian.rs`).
+    /// From the engine's sensitivities, where it takes them (`jacobian.rs`); how it was taken
+    /// is noted for the report.
     fn jacobian(&self, values: &[f64]) -> Option<DMatrix<f64>> {
-        self.model.jacobian(self.ctx, values).ok()?.ok()
+        let j = self.model.jacobian(self.ctx, values).ok()?;
+        self.model.noted(&j);
+        j.ok()
     }
     fn scanned(&self) -> usize {
         // A patch fitted alone (its calibration) is scanned whole.

@@ -310,10 +310,28 @@ fn left_out(s: &mut String, d: &Diagnosis) {
     }
     let _ = writeln!(
         s,
-        "\nThe diagnosis took {:.0} simulations of the set. Charts: `run-NAME.png` (recording, patch, extended patch, residuals), `ranking.png`{}. The extended patch: `extended.yaml`.",
+        "\nThe diagnosis took {:.0} simulations of the set{}. Charts: `run-NAME.png` (recording, patch, extended patch, residuals), `ranking.png`{}. The extended patch: `extended.yaml`.",
         d.simulations,
+        jacobians_text(&d.jacobians),
         if d.experiment.is_some() { ", `experiment.png`" } else { "" }
     );
+}
+
+/// How the Jacobians at the optima were taken, as a clause: ", its Jacobians at the optima
+/// 12 from the engine's sensitivities and 3 by differences of runs (the first reason)".
+fn jacobians_text(j: &crate::model::Jacobians) -> String {
+    let differenced: usize = j.differenced.values().sum();
+    if j.exact + differenced == 0 {
+        return String::new();
+    }
+    let why = j.differenced.iter().max_by_key(|(_, n)| **n).map_or(String::new(), |(w, _)| format!(": {w}"));
+    match differenced {
+        0 => format!("; its {} Jacobians at the optima came from the engine's sensitivities", j.exact),
+        _ => format!(
+            "; of its Jacobians at the optima {} came from the engine's sensitivities, {differenced} from differences of runs (most often{why})",
+            j.exact
+        ),
+    }
 }
 
 /// Text for a Markdown table's cell: a `|` (as in `|θ̇|`) written so it does not end the cell.

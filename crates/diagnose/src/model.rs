@@ -74,6 +74,14 @@ impl Cache {
     }
 }
 
+/// How the Jacobians at the optima were taken: how many from the engine's sensitivities, and
+/// why the others were differences of runs (each reason, with how often it was met).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Jacobians {
+    pub exact: usize,
+    pub differenced: std::collections::BTreeMap<String, usize>,
+}
+
 /// How models are built and run.
 #[derive(Debug, Clone)]
 pub struct ModelOptions {
@@ -86,6 +94,8 @@ pub struct ModelOptions {
     /// they start from (the calibration found, or the nominal).
     pub calibration: Arc<Calibration>,
     pub calibrated: Option<Arc<Vec<f64>>>,
+    /// The Jacobians taken so far, shared like the count.
+    pub jacobians: Arc<Mutex<Jacobians>>,
 }
 
 impl Default for ModelOptions {
@@ -96,6 +106,7 @@ impl Default for ModelOptions {
             cache: Arc::default(),
             calibration: Arc::default(),
             calibrated: None,
+            jacobians: Arc::default(),
         }
     }
 }
@@ -114,6 +125,7 @@ pub struct Model {
     calibration: Arc<Calibration>,
     /// Where the calibration parameters start.
     cal_at: Vec<f64>,
+    jacobians: Arc<Mutex<Jacobians>>,
 }
 
 impl Model {
@@ -141,6 +153,7 @@ impl Model {
             signature: signature(hypotheses),
             cal_at: opts.calibrated.as_deref().cloned().unwrap_or_else(|| opts.calibration.nominal()),
             calibration: Arc::clone(&opts.calibration),
+            jacobians: Arc::clone(&opts.jacobians),
         })
     }
 
@@ -238,6 +251,7 @@ impl Model {
             cache: Arc::clone(&self.cache),
             calibration: Arc::clone(&self.calibration),
             cal_at: self.cal_at.clone(),
+            jacobians: Arc::clone(&self.jacobians),
         })
     }
 
@@ -353,6 +367,15 @@ impl Model {
             ..RunConfig::default()
         };
         Ok((m, cfg, at))
+    }
+
+    /// Notes how a Jacobian at an optimum was taken: exactly, or by differences and why.
+    pub(crate) fn noted<T>(&self, j: &Result<T, String>) {
+        let mut n = self.jacobians.lock().unwrap_or_else(|p| p.into_inner());
+        match j {
+            Ok(_) => n.exact += 1,
+            Err(why) => *n.differenced.entry(why.clone()).or_default() += 1,
+        }
     }
 
     /// Counts `n` simulations of one run.

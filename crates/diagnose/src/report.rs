@@ -320,6 +320,10 @@ pub fn json(d: &Diagnosis, symptoms: &[ChannelSymptoms], sentences: &[String], p
             "rho": n.rho,
         }))).collect::<serde_json::Map<_, _>>(),
         "simulations": d.simulations,
+        "jacobians": json!({
+            "exact": d.jacobians.exact,
+            "differenced": d.jacobians.differenced.iter().map(|(why, n)| json!({"why": why, "count": n})).collect::<Vec<_>>(),
+        }),
         "costs": d.costs.iter().map(|(stage, sims)| json!({"stage": stage, "simulations_so_far": sims})).collect::<Vec<_>>(),
         "skipped": d.skipped,
         "symptoms": sentences,
