@@ -43,22 +43,22 @@ impl Model {
             Err(why) => return Ok(Err(why)),
         };
         let prior = self.prior_rows();
+        // A run a parameter does not act on: nought on the channels a pen records, as a
+        // prediction has them.
+        let zeros: Vec<Prediction> = ctx
+            .runs
+            .iter()
+            .map(|r| {
+                let recorded = r.channels.iter().filter(|(c, _)| self.machine().pens().any(|p| &p.id == *c));
+                recorded.map(|(c, m)| (c.clone(), vec![0.0; m.len()])).collect()
+            })
+            .collect();
         let mut cols = Vec::with_capacity(values.len());
         for j in 0..values.len() {
-            let dpred: Vec<Prediction> = ctx
-                .runs
+            let dpred: Vec<Prediction> = per_run
                 .iter()
-                .zip(&per_run)
-                .map(|(r, cols)| match cols.iter().find(|(c, _)| *c == j) {
-                    Some((_, d)) => d.clone(),
-                    // Nought on the channels a pen records, as a prediction has them.
-                    None => r
-                        .channels
-                        .iter()
-                        .filter(|(c, _)| self.machine().pens().any(|p| &p.id == *c))
-                        .map(|(c, m)| (c.clone(), vec![0.0; m.len()]))
-                        .collect(),
-                })
+                .zip(&zeros)
+                .map(|(cols, zero)| cols.iter().find(|(c, _)| *c == j).map_or_else(|| zero.clone(), |(_, d)| d.clone()))
                 .collect();
             let mut col = crate::nuisance::tangent(ctx.runs, &dpred, ctx.scales, ctx.nuis);
             col.extend(prior.iter().map(|(k, w)| if *k == j { ctx.sigma * w } else { 0.0 }));

@@ -79,8 +79,6 @@ pub(crate) struct Tangents {
     v_end: Vec<f64>,
     f_end: Vec<f64>,
     piece: f64,
-    /// Whether the step just taken ended where nothing changed (its end's evaluations stand).
-    settled: bool,
     /// The grid step (machine time), the most an instant may move with a direction.
     h0: f64,
     /// How far past a located change its event function is read (machine time): a sliver of
@@ -141,7 +139,6 @@ impl Tangents {
             v_end: vec![0.0; sig],
             f_end: vec![0.0; n],
             piece: 0.0,
-            settled: false,
             h0: cfg.dt * p.time_scale,
             eta0: (1e-6 * cfg.dt).max(1e-8 * cfg.t_end.max(1.0)) * p.time_scale,
             sx: vec![0.0; n],
@@ -201,7 +198,6 @@ impl Tangents {
             std::mem::swap(&mut d.s, &mut d.s1);
             std::mem::swap(&mut d.ds, &mut d.ds1);
         }
-        self.settled = !event;
     }
 
     /// The samples strictly inside the step from `t` to `t1` (machine time; the state and rate
@@ -217,8 +213,8 @@ impl Tangents {
         held: &[f64],
     ) {
         let (beta, h) = (p.time_scale, t1 - t);
-        let Some(first) = self.dirs.first() else { return };
-        for ts in first.tape.due_inside(beta, t1) {
+        // Every direction's tape keeps the run's schedule: the first says what is due.
+        while let Some(ts) = self.dirs.first().and_then(|d| d.tape.due_before(beta, t1)) {
             let theta = ((ts * beta - t) / h).clamp(0.0, 1.0);
             hermite(h, theta, x0, f0, x1, f1, &mut self.sx);
             p.eval(ts * beta, t, &self.sx, &mut self.sv, &mut self.sdx, modes, held);
@@ -262,9 +258,8 @@ impl Tangents {
         }
         // The common instant (`plain`: no change, no landing, the modes checked), on the pieces
         // of the step's end: its evaluation there is the tangent's rate and signals now.
-        let reuse = plain && std::mem::take(&mut self.settled) && piece == self.piece;
         for d in &mut self.dirs {
-            if reuse && d.failed.is_none() {
+            if plain && d.failed.is_none() {
                 quotient(&mut d.dv, &d.ve, v, d.delta);
             } else if d.failed.is_none() {
                 // Past a change, the rates are taken a lead beyond it, on the side the run goes

@@ -25,24 +25,9 @@ impl Schedule {
     /// The problem time of the next sample, if any is left.
     #[inline]
     fn due(&self) -> Option<f64> {
-        self.nth(self.index())
-    }
-
-    /// The problem time of sample `k` of the schedule, if it has one.
-    #[inline]
-    fn nth(&self, k: usize) -> Option<f64> {
         match self {
-            Schedule::Every { sample, last, .. } => (k as u64 <= *last).then(|| k as f64 * sample),
-            Schedule::At { times, .. } => times.get(k).copied(),
-        }
-    }
-
-    /// The number of the next sample.
-    #[inline]
-    fn index(&self) -> usize {
-        match self {
-            Schedule::Every { next, .. } => *next as usize,
-            Schedule::At { next, .. } => *next,
+            Schedule::Every { sample, next, last } => (next <= last).then(|| *next as f64 * sample),
+            Schedule::At { times, next } => times.get(*next).copied(),
         }
     }
 
@@ -124,11 +109,7 @@ impl Tape {
         t1: f64,
         interp: &dyn Fn(f64, &mut [f64]),
     ) {
-        let tol = self.tol * beta;
-        while let Some(ts) = self.schedule.due() {
-            if ts * beta >= t1 - tol {
-                break;
-            }
+        while let Some(ts) = self.due_before(beta, t1) {
             let theta = ((ts * beta - t0) / (t1 - t0)).clamp(0.0, 1.0);
             interp(theta, &mut self.sx);
             p.eval(ts * beta, t0, &self.sx, &mut self.sv, &mut self.sdx, modes, held);
@@ -138,12 +119,10 @@ impl Tape {
         }
     }
 
-    /// The samples due before machine time `t1` (problem time): those [`Tape::segment`] would
-    /// take inside a step that ends there. None is taken.
-    pub fn due_inside(&self, beta: f64, t1: f64) -> Vec<f64> {
-        let tol = self.tol * beta;
-        let first = self.schedule.index();
-        (first..).map_while(|k| self.schedule.nth(k).filter(|ts| ts * beta < t1 - tol)).collect()
+    /// The next sample (problem time) if it falls before machine time `t1`: one that a step
+    /// ending there reads from its interpolant.
+    pub fn due_before(&self, beta: f64, t1: f64) -> Option<f64> {
+        self.schedule.due().filter(|ts| ts * beta < t1 - self.tol * beta)
     }
 
     /// Whether both sides of each discontinuity are kept.
