@@ -60,6 +60,24 @@ pub struct Program {
     pub(crate) native_ready: Arc<std::sync::atomic::AtomicBool>,
 }
 
+/// A step as native code takes it: from machine time `t`, of `h`, its end at problem time `tp`
+/// (the end's own instant, which `t + h` may miss by an ulp).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct StepAt {
+    pub t: f64,
+    pub h: f64,
+    pub tp: f64,
+}
+
+/// What a step's end writes: the new state, its rates, the signals there and the modes they
+/// call for.
+pub(crate) struct StepEnd<'a> {
+    pub x1: &'a mut [f64],
+    pub f1: &'a mut [f64],
+    pub v: &'a mut [f64],
+    pub out: &'a mut Modes,
+}
+
 /// The program's evaluation compiled to native code (the JIT's, `jit/`), as the program calls
 /// it: each the same as the interpreted evaluation of that name. Buffers are sized for the
 /// program (checked by the caller); times are problem time.
@@ -85,31 +103,18 @@ pub(crate) trait NativeCode: std::fmt::Debug + Send + Sync {
     );
     /// The modes `v` calls for into `out`; whether they differ from `now`.
     fn live(&self, p: &Program, x: &[f64], v: &[f64], now: &Modes, out: &mut Modes) -> bool;
-    /// A whole RK4 step from (t, x0) with rates `k1` over `h` (machine time) into `x1`.
-    fn step(
+    /// A whole RK4 step from (t, x0) with rates `k1` into `end.x1`, put back within its stops,
+    /// and its end: the signals, the rates and the modes they call for (`Program::step_end`).
+    /// Returns (the modes differ from `modes`, every amplifier within ±1).
+    fn step_end(
         &self,
         p: &Program,
-        t: f64,
-        h: f64,
+        at: StepAt,
         x0: &[f64],
         k1: &[f64],
-        x1: &mut [f64],
-        v: &mut [f64],
+        end: StepEnd,
         modes: &Modes,
         held: &[f64],
-    );
-    /// The evaluation and the modes at a step's end: (the modes differ, every amplifier within).
-    fn end(
-        &self,
-        p: &Program,
-        tp: f64,
-        pp: f64,
-        x: &[f64],
-        v: &mut [f64],
-        dx: &mut [f64],
-        modes: &Modes,
-        held: &[f64],
-        out: &mut Modes,
     ) -> (bool, bool);
     /// Whether every amplifier is within ±1 in `v` and every watched input within its range.
     fn within(&self, p: &Program, v: &[f64]) -> bool;
@@ -125,11 +130,22 @@ impl Program {
     /// landed for; no step is that short.
     #[inline]
     pub(crate) fn piece_time(&self, piece_at: f64) -> f64 {
-        let pp = piece_at / self.time_scale;
         if self.time_scale == 1.0 {
-            pp
+            piece_at
         } else {
+            let pp = piece_at / self.time_scale;
             pp + pp.abs() * (4.0 * f64::EPSILON)
+        }
+    }
+
+    /// Problem time at machine time `t`: t/β, without a division on an unscaled patch (the
+    /// same number: t/1 is t), which every step would otherwise wait for.
+    #[inline]
+    pub(crate) fn problem_time(&self, t: f64) -> f64 {
+        if self.time_scale == 1.0 {
+            t
+        } else {
+            t / self.time_scale
         }
     }
 
@@ -206,7 +222,7 @@ impl Program {
                 && modes.stops.len() == x.len(),
             "buffers sized for another program"
         );
-        let (tp, pp) = (t / self.time_scale, self.piece_time(piece_at));
+        let (tp, pp) = (self.problem_time(t), self.piece_time(piece_at));
         if let Some(native) = self.ready_native() {
             native.eval(self, full, tp, pp, x, v, dx, modes, held);
             return;
@@ -287,7 +303,8 @@ impl Program {
 
     /// At a step's end (machine time `t`, the step begun at `piece_at`): the whole evaluation
     /// into `v` and `dx`, and the modes the signals call for into `out`. Returns (the modes
-    /// differ from `modes`, every amplifier is within ±1 when known).
+    /// differ from `modes`, every amplifier is within ±1 when native code can say). A step
+    /// taken natively does this in the same call (`Program::step_end`).
     #[allow(clippy::too_many_arguments)]
     pub(crate) fn end(
         &self,
@@ -300,28 +317,8 @@ impl Program {
         held: &[f64],
         out: &mut Modes,
     ) -> (bool, Option<bool>) {
-        match self.ready_native() {
-            Some(n) => {
-                assert!(
-                    v.len() == self.signals
-                        && x.len() == self.states.len()
-                        && dx.len() == x.len()
-                        && held.len() == self.held_len
-                        && modes.switches.len() == self.guards.len()
-                        && modes.stops.len() == x.len()
-                        && out.switches.len() == self.guards.len()
-                        && out.stops.len() == x.len(),
-                    "buffers sized for another program"
-                );
-                let (differs, within) =
-                    n.end(self, t / self.time_scale, self.piece_time(piece_at), x, v, dx, modes, held, out);
-                (differs, Some(within))
-            }
-            None => {
-                self.eval(t, piece_at, x, v, dx, modes, held);
-                (self.live(x, v, modes, out), None)
-            }
-        }
+        self.eval(t, piece_at, x, v, dx, modes, held);
+        (self.live(x, v, modes, out), self.within(v))
     }
 
     /// Whether every amplifier is within ±1 in `v` and every watched input within its range (a

@@ -18,25 +18,29 @@ use crate::tangent::Tangents;
 /// would at its step rate (a chattering patch).
 const MAX_EVENTS_PER_STEP: usize = 64;
 
-/// One RK4 step; `staged`: with its stages left in `w.k` (for the tangents), else natively
-/// whole when there is native code.
+/// One RK4 step from (t, x0) over `h` to `t1`, put back within its stops, and its end
+/// (`Program::step_end`): (the modes differ, every amplifier within when known). `staged`:
+/// with its stages left in `w.k` (for the tangents), else natively whole when there is
+/// native code.
 #[inline]
 #[allow(clippy::too_many_arguments)]
 fn step(
     p: &Program,
     staged: bool,
-    t: f64,
-    h: f64,
+    (t, h, t1): (f64, f64, f64),
     x0: &[f64],
-    x1: &mut [f64],
+    (x1, f1): (&mut [f64], &mut [f64]),
     w: &mut Work,
     modes: &Modes,
     held: &[f64],
-) {
+    live: &mut Modes,
+) -> (bool, Option<bool>) {
     if staged {
         crate::solver::rk4_step(p, t, h, x0, x1, w, modes, held);
+        p.clamp(x1);
+        p.end(t1, t, x1, &mut w.v, f1, modes, held, live)
     } else {
-        p.rk4_step(t, h, x0, x1, w, modes, held);
+        p.step_end((t, h, t1), x0, (x1, f1), w, modes, held, live)
     }
 }
 
@@ -58,12 +62,21 @@ pub(crate) fn run(sim: &mut RunInProgress, mut tangents: Option<&mut Tangents>) 
     let mut live = p.blank_modes();
     let mut t = 0.0;
     let mut events_this_step = 0usize;
-    let mut check_modes = p.mode_count() > 0;
+    let has_modes = p.mode_count() > 0;
+    let mut check_modes = has_modes;
+    // Whether a step may be one of the plain ones, taken by `plain_steps`.
+    let plain = !staged && !sim.has_delays() && !p.has_instant_work();
     while t < t_end - tol {
+        if plain && (check_modes || !has_modes) {
+            let clock = Clock { h0, tol, landing };
+            if plain_steps(sim, &clock, check_modes, &mut t, &mut grid, (&mut x1, &mut f1), &mut live)? {
+                return Ok((t, true));
+            }
+        }
         while grid as f64 * h0 <= t + tol {
             grid += 1;
             events_this_step = 0;
-            check_modes = p.mode_count() > 0;
+            check_modes = has_modes;
         }
         let to_grid = grid as f64 * h0;
         let lands = landing <= to_grid + tol;
@@ -72,9 +85,8 @@ pub(crate) fn run(sim: &mut RunInProgress, mut tangents: Option<&mut Tangents>) 
         // The step's start: x0 and, in w.k[0] until the step is done, its rates f0.
         x0.copy_from_slice(&sim.x);
         sim.prepare(t, h);
-        step(p, staged, t, h, &x0, &mut x1, &mut sim.w, &sim.modes, &sim.held);
-        p.clamp(&mut x1);
-        let (differs, mut within) = p.end(t1, t, &x1, &mut sim.w.v, &mut f1, &sim.modes, &sim.held, &mut live);
+        let (differs, mut within) =
+            step(p, staged, (t, h, t1), &x0, (&mut x1, &mut f1), &mut sim.w, &sim.modes, &sim.held, &mut live);
         let changes = check_modes && differs;
         let (t_new, event) = if changes {
             let at = Span { t, h, t1, tol, staged };
@@ -107,7 +119,7 @@ pub(crate) fn run(sim: &mut RunInProgress, mut tangents: Option<&mut Tangents>) 
         let t_step = t;
         t = t_new;
         // With no modes at all there is nothing to settle: the instant is the common one.
-        let settled = !event && (check_modes || p.mode_count() == 0);
+        let settled = !event && (check_modes || !has_modes);
         sim.within = within;
         let before = (staged && event).then(|| sim.modes.clone());
         let halt = sim.instant(t, on_landing, !on_landing, settled);
@@ -126,6 +138,53 @@ pub(crate) fn run(sim: &mut RunInProgress, mut tangents: Option<&mut Tangents>) 
         }
     }
     Ok((t, false))
+}
+
+/// The grid's step `h0`, the location's tolerance `tol` and the next landing (machine time).
+struct Clock {
+    h0: f64,
+    tol: f64,
+    landing: f64,
+}
+
+/// The plain steps from machine time `t`, taken one after another: each from grid point to
+/// grid point, landing on nothing, with no sample inside it and calling for no other mode
+/// (when `check_modes`), so that its instant is the common one (lamps and recorder). They are
+/// the steps of the general loop, to the bit, without its bookkeeping. Stops at the first step
+/// that is not plain, leaving it untaken (the general loop takes it); true when the run halted.
+fn plain_steps(
+    sim: &mut RunInProgress,
+    c: &Clock,
+    check_modes: bool,
+    t: &mut f64,
+    grid: &mut u64,
+    (x1, f1): (&mut Vec<f64>, &mut Vec<f64>),
+    live: &mut Modes,
+) -> Result<bool, RunError> {
+    let (p, beta) = (sim.p, sim.beta());
+    loop {
+        let mut g = *grid;
+        while g as f64 * c.h0 <= *t + c.tol {
+            g += 1;
+        }
+        let t1 = g as f64 * c.h0;
+        if c.landing <= t1 + c.tol || sim.tape.due_before(beta, t1).is_some() {
+            return Ok(false);
+        }
+        let h = t1 - *t;
+        let (differs, within) = p.step_end((*t, h, t1), &sim.x, (x1, f1), &mut sim.w, &sim.modes, &sim.held, live);
+        if check_modes && differs {
+            return Ok(false);
+        }
+        sim.count_step(t1, h)?;
+        std::mem::swap(&mut sim.x, x1);
+        std::mem::swap(&mut sim.w.k[0], f1);
+        (*t, *grid) = (t1, g);
+        sim.within = within;
+        if sim.finish_instant(t1) || sim.diverged().is_some() {
+            return Ok(true);
+        }
+    }
 }
 
 /// A step being taken: from machine time `t`, of `h`, to `t1`; `tol` the location's
@@ -187,9 +246,7 @@ fn locate(
     }
     // Taken again by RK4 to the instant found: the stages are those of the shorter step.
     let mut retake = |te: f64, sim: &mut RunInProgress, x1: &mut Vec<f64>, f1: &mut Vec<f64>| {
-        step(p, staged, t, te - t, x0, x1, &mut sim.w, &sim.modes, &sim.held);
-        p.clamp(x1);
-        p.end(te, t, x1, &mut sim.w.v, f1, &sim.modes, &sim.held, live)
+        step(p, staged, (t, te - t, te), x0, (x1, f1), &mut sim.w, &sim.modes, &sim.held, live)
     };
     let (confirmed, w) = retake(t + hi * h, sim, x1, f1);
     *within = w;

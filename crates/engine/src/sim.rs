@@ -212,6 +212,7 @@ impl<'m> RunInProgress<'m> {
         }
     }
 
+    /// Whether the program has delays, whose history each step lays out and remembers.
     pub fn has_delays(&self) -> bool {
         !self.hist.is_empty()
     }
@@ -313,8 +314,10 @@ impl<'m> RunInProgress<'m> {
         self.finish_instant(t)
     }
 
-    fn finish_instant(&mut self, t: f64) -> bool {
-        let tp = t / self.beta();
+    /// Every instant's last work, all the common one has: the lamps, a sample due now. True
+    /// when the run halts on an overload.
+    pub fn finish_instant(&mut self, t: f64) -> bool {
+        let tp = self.p.problem_time(t);
         let within = self.within.take().or_else(|| self.p.within(&self.w.v));
         // Native code's `within` covers the input ranges too.
         let over =

@@ -2,7 +2,7 @@
 //! and Dormand–Prince 5(4) with its dense output. Both hold every mode through a step.
 #![allow(clippy::needless_range_loop)] // index loops read closest to the tableaux
 
-use crate::program::{Modes, Program};
+use crate::program::{Modes, Program, StepAt, StepEnd};
 
 /// Scratch space for one run, allocated once.
 pub(crate) struct Work {
@@ -25,35 +25,48 @@ impl Work {
 }
 
 impl Program {
-    /// A whole RK4 step from (t, x0), `w.k[0]` the rates there, into `out` (as
-    /// `solver::rk4_step`, natively when the program has native code).
+    /// A whole RK4 step from (t, x0) over `h` (machine time), `w.k[0]` the rates at its start,
+    /// into `x1`, put back within its stops (`Program::clamp`), and its end at machine time
+    /// `t1` as `Program::end` gives it (the signals into `w.v`, the rates into `f1`, the modes
+    /// they call for into `out`). Natively one call, the end's evaluation on the values the
+    /// step leaves in registers.
     #[allow(clippy::too_many_arguments)]
-    pub(crate) fn rk4_step(
+    pub(crate) fn step_end(
         &self,
-        t: f64,
-        h: f64,
+        (t, h, t1): (f64, f64, f64),
         x0: &[f64],
-        out: &mut [f64],
+        (x1, f1): (&mut [f64], &mut [f64]),
         w: &mut Work,
         modes: &Modes,
         held: &[f64],
-    ) {
+        out: &mut Modes,
+    ) -> (bool, Option<bool>) {
         match self.ready_native() {
             Some(n) => {
+                let n_x = self.states.len();
                 assert!(
-                    x0.len() == self.states.len()
-                        && out.len() == x0.len()
-                        && w.k[0].len() == x0.len()
+                    x0.len() == n_x
+                        && x1.len() == n_x
+                        && f1.len() == n_x
+                        && w.k[0].len() == n_x
                         && w.v.len() == self.signals
                         && modes.switches.len() == self.guards.len()
-                        && modes.stops.len() == x0.len()
+                        && modes.stops.len() == n_x
+                        && out.switches.len() == self.guards.len()
+                        && out.stops.len() == n_x
                         && held.len() == self.held_len,
                     "buffers sized for another program"
                 );
+                let at = StepAt { t, h, tp: self.problem_time(t1) };
                 let Work { v, k, .. } = w;
-                n.step(self, t, h, x0, &k[0], out, v, modes, held)
+                let (differs, within) = n.step_end(self, at, x0, &k[0], StepEnd { x1, f1, v, out }, modes, held);
+                (differs, Some(within))
             }
-            None => rk4_step(self, t, h, x0, out, w, modes, held),
+            None => {
+                rk4_step(self, t, h, x0, x1, w, modes, held);
+                self.clamp(x1);
+                self.end(t1, t, x1, &mut w.v, f1, modes, held, out)
+            }
         }
     }
 }

@@ -1,4 +1,4 @@
-//! The compile driver: one Cranelift module per program shape, holding six functions.
+//! The compile driver: one Cranelift module per program shape, holding five functions.
 //!
 //! - `pb_eval`: one whole evaluation (every signal stored, the rates);
 //! - `pb_rates`: the rates alone (signals stored only where a called-back block reads them);
@@ -6,12 +6,13 @@
 //! - `pb_within`: whether every stored amplifier signal is within ±1 and every watched input
 //!   within its range;
 //! - `pb_step`: a whole RK4 step from (t, x₀) with rates k₁, its three inner evaluations
-//!   inline, to x₁, computed as `solver::rk4_step` computes it;
-//! - `pb_end`: at the step's end, the whole evaluation, the lamps' check and the mode decision
-//!   at once, on the values in registers.
+//!   inline, to x₁, computed as `solver::rk4_step` computes it and put back within its stops;
+//!   then, at the step's end, the whole evaluation, the lamps' check and the mode decision at
+//!   once, on the values in registers (`Program::step_end`).
 
 use super::emitter::Emitter;
 use super::frame::Frame;
+use super::layout::Layout;
 use super::Code;
 use crate::program::Program;
 use cranelift_codegen::ir::types::{F64, I32};
@@ -22,7 +23,7 @@ use cranelift_jit::{JITBuilder, JITModule};
 use cranelift_module::{default_libcall_names, FuncId, Linkage, Module};
 use std::mem::offset_of;
 
-/// The six entry points compiled for a program (the module doc says what each computes).
+/// The five entry points compiled for a program (the module doc says what each computes).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 enum Entry {
     Eval,
@@ -30,17 +31,12 @@ enum Entry {
     Live,
     Within,
     Step,
-    End,
 }
 
 /// Compiles `p`; why not when the host has no code generator or the code cannot be made.
-pub(crate) fn compile(
-    p: &Program,
-    shape: u64,
-    numbers: &[f64],
-    eval_count: usize,
-    range_at: usize,
-) -> Result<Code, String> {
+pub(crate) fn compile(p: &Program, layout: &Layout) -> Result<Code, String> {
+    let Layout { numbers, eval_count, range_at, shape, .. } = layout;
+    let (shape, eval_count, range_at) = (*shape, *eval_count, *range_at);
     if cfg!(not(target_pointer_width = "64")) {
         return Err("native code is made only on 64-bit hosts".into());
     }
@@ -64,12 +60,11 @@ pub(crate) fn compile(
         ("pb_live", Entry::Live),
         ("pb_within", Entry::Within),
         ("pb_step", Entry::Step),
-        ("pb_end", Entry::End),
     ];
     for (name, what) in functions {
         let mut ctx = module.make_context();
         ctx.func.signature.params.push(AbiParam::new(ptr));
-        if matches!(what, Entry::Live | Entry::Within | Entry::End) {
+        if matches!(what, Entry::Live | Entry::Within | Entry::Step) {
             ctx.func.signature.returns.push(AbiParam::new(I32));
         }
         let mut fbc = FunctionBuilderContext::new();
@@ -87,7 +82,7 @@ pub(crate) fn compile(
             let x = field(&mut e, ptr, offset_of!(Frame, x));
             let dx = field(&mut e, ptr, offset_of!(Frame, dx));
             let counts = Counts { eval: eval_count, ranges: range_at, all: numbers.len() };
-            let expected = body(&mut e, what, p, frame, [x, dx], &counts, [&all, &read_back]);
+            let expected = body(&mut e, what, (p, &layout.stops), frame, [x, dx], &counts, [&all, &read_back]);
             let used = e.next as usize;
             b.finalize(module.target_config());
             if used != expected {
@@ -119,8 +114,7 @@ pub(crate) fn compile(
             rates: std::mem::transmute::<*const u8, super::EvalFn>(code(1)),
             live: std::mem::transmute::<*const u8, super::LiveFn>(code(2)),
             within: std::mem::transmute::<*const u8, super::LiveFn>(code(3)),
-            step: std::mem::transmute::<*const u8, super::EvalFn>(code(4)),
-            end: std::mem::transmute::<*const u8, super::LiveFn>(code(5)),
+            step: std::mem::transmute::<*const u8, super::LiveFn>(code(4)),
             shape,
             consts: numbers.len(),
             module: None,
@@ -176,11 +170,12 @@ struct Counts {
 }
 
 /// The body of function `what`, from the frame's `x` and `dx` (`all`: every signal stored;
-/// `read_back`: those a called-back block reads); how many numbers it must have read.
+/// `read_back`: those a called-back block reads); how many numbers it must have read. `stops`:
+/// each limited integrator's state and the place of its lower stop among the numbers.
 fn body(
     e: &mut Emitter,
     what: Entry,
-    p: &Program,
+    (p, stops): (&Program, &[(usize, usize)]),
     frame: Value,
     [x, dx]: [Value; 2],
     c: &Counts,
@@ -211,24 +206,39 @@ fn body(
             c.all
         }
         Entry::Step => {
-            step(e, p, frame, ptr, x, dx, read_back);
-            e.b.ins().return_(&[]);
-            c.eval
-        }
-        Entry::End => {
-            let xs = e.states(p, x);
-            let free = e.free(p);
-            e.signals(p, &xs, all, None);
-            let rates = e.rates(p, &free);
-            e.store_pairs(&rates, dx);
-            let differs = e.live(p, &xs);
-            let ok = e.within(p);
-            let ok2 = e.b.ins().ishl_imm_u(ok, 1);
-            let bits = e.b.ins().bor(differs, ok2);
+            let mf = MemFlagsData::trusted();
+            // The end's instant, before the stages write theirs.
+            let tp = e.b.ins().load(F64, mf, frame, offset_of!(Frame, tp) as i32);
+            let mut x1 = step(e, p, frame, x, dx, read_back);
+            for &(k, at) in stops {
+                let ro = mf.with_readonly().with_can_move();
+                let lo = e.b.ins().load(F64, ro, e.consts, 8 * at as i32);
+                let hi = e.b.ins().load(F64, ro, e.consts, 8 * (at + 1) as i32);
+                x1[k] = e.clamp(x1[k], lo, hi);
+            }
+            let out = e.b.ins().load(ptr, mf, frame, offset_of!(Frame, x1) as i32);
+            e.store_pairs(&x1, out);
+            let bits = end(e, p, frame, &x1, tp, all);
             e.b.ins().return_(&[bits]);
             c.all
         }
     }
+}
+
+/// At a step's end (problem time `tp`), from its state `xs`: every signal stored, the rates to
+/// the frame's `f1`, the modes they call for, the lamps' check; returns (modes differ) | 2·(all
+/// within).
+fn end(e: &mut Emitter, p: &Program, frame: Value, xs: &[Value], tp: Value, all: &[bool]) -> Value {
+    let mf = MemFlagsData::trusted();
+    let f1 = e.b.ins().load(e.ptr, mf, frame, offset_of!(Frame, f1) as i32);
+    let free = e.free(p);
+    e.signals(p, xs, all, Some(tp));
+    let rates = e.rates(p, &free);
+    e.store_pairs(&rates, f1);
+    let differs = e.live(p, xs);
+    let ok = e.within(p);
+    let ok2 = e.b.ins().ishl_imm_u(ok, 1);
+    e.b.ins().bor(differs, ok2)
 }
 
 fn failed(e: cranelift_module::ModuleError) -> String {
@@ -236,21 +246,12 @@ fn failed(e: cranelift_module::ModuleError) -> String {
 }
 
 /// A whole RK4 step, as `solver::rk4_step` computes it: from x₀ (`x`) with rates k₁ (`dx`)
-/// over `h` from machine time `t`, to x₁ (the frame's `x1`).
-fn step(
-    e: &mut Emitter,
-    p: &Program,
-    frame: Value,
-    ptr: cranelift_codegen::ir::Type,
-    x: Value,
-    dx: Value,
-    store: &[bool],
-) {
+/// over `h` from machine time `t`: the values of x₁.
+fn step(e: &mut Emitter, p: &Program, frame: Value, x: Value, dx: Value, store: &[bool]) -> Vec<Value> {
     let mf = MemFlagsData::trusted();
     let t = e.b.ins().load(F64, mf, frame, offset_of!(Frame, t) as i32);
     let h = e.b.ins().load(F64, mf, frame, offset_of!(Frame, h) as i32);
     let beta = e.b.ins().load(F64, mf, frame, offset_of!(Frame, beta) as i32);
-    let x1 = e.b.ins().load(ptr, mf, frame, offset_of!(Frame, x1) as i32);
     let x0 = e.states(p, x);
     let k1 = e.states(p, dx);
     let free = e.free(p);
@@ -287,7 +288,7 @@ fn step(
     let six = e.b.ins().f64const(6.0);
     let two = e.b.ins().f64const(2.0);
     let w = e.b.ins().fdiv(h, six);
-    let out: Vec<Value> = (0..x0.len())
+    (0..x0.len())
         .map(|i| {
             // x + h/6·(k1 + 2·(k2 + k3) + k4)
             let bc = e.b.ins().fadd(k2[i], k3[i]);
@@ -297,6 +298,5 @@ fn step(
             let d = e.b.ins().fmul(w, s);
             e.b.ins().fadd(x0[i], d)
         })
-        .collect();
-    e.store_pairs(&out, x1);
+        .collect()
 }

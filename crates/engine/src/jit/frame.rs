@@ -18,9 +18,11 @@ pub struct Frame {
     /// Where the mode decision writes the modes the signals call for.
     pub out_switches: *mut f64,
     pub out_stops: *mut i8,
-    /// A whole step: its start (machine time), size, β, and where the new state goes.
+    /// A whole step: its start (machine time), size, β, where the new state goes and where
+    /// the rates at its end go (the step's end is at the frame's `tp`).
     pub t: f64,
     pub h: f64,
     pub beta: f64,
     pub x1: *mut f64,
+    pub f1: *mut f64,
 }

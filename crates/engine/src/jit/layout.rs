@@ -15,11 +15,15 @@ use crate::program::Program;
 use std::hash::{Hash, Hasher};
 
 /// The numbers, how many of them an evaluation reads, where the lamps' input ranges start
-/// (between the two: the mode decision's), and a fingerprint of the shape the code depends on.
+/// (between the two: the mode decision's), where each limited integrator's stops are (its
+/// state's index, its lower stop's place; the upper is next), and a fingerprint of the shape
+/// the code depends on.
+#[derive(Clone)]
 pub(crate) struct Layout {
     pub numbers: Vec<f64>,
     pub eval_count: usize,
     pub range_at: usize,
+    pub stops: Vec<(usize, usize)>,
     pub shape: u64,
 }
 
@@ -44,10 +48,12 @@ pub(crate) fn numbers(p: &Program) -> Layout {
         g.kind_id().hash(&mut w.shape);
         g.layout(&mut w);
     }
-    for (_, integ) in &p.states {
+    let mut stops = Vec::new();
+    for (k, (_, integ)) in p.states.iter().enumerate() {
         integ.limits.is_some().hash(&mut w.shape);
         if let Some((lo, hi)) = integ.limits {
             w.terms(&integ.inputs);
+            stops.push((k, w.out.len()));
             w.out.extend([lo, hi]);
         }
     }
@@ -62,5 +68,5 @@ pub(crate) fn numbers(p: &Program) -> Layout {
     for x in &w.out {
         Unit::of(*x).hash(&mut w.shape);
     }
-    Layout { shape: w.shape.finish(), numbers: w.out, eval_count, range_at }
+    Layout { shape: w.shape.finish(), numbers: w.out, eval_count, range_at, stops }
 }

@@ -24,7 +24,7 @@ pub mod walk;
 
 use frame::Frame;
 
-use crate::program::{Modes, NativeCode, Program};
+use crate::program::{Modes, NativeCode, Program, StepAt, StepEnd};
 use std::sync::Arc;
 
 impl Frame {
@@ -46,6 +46,7 @@ impl Frame {
             h: 0.0,
             beta: p.time_scale,
             x1: std::ptr::null_mut(),
+            f1: std::ptr::null_mut(),
         }
     }
 }
@@ -60,8 +61,7 @@ pub(crate) struct Code {
     rates: EvalFn,
     live: LiveFn,
     within: LiveFn,
-    step: EvalFn,
-    end: LiveFn,
+    step: LiveFn,
     shape: u64,
     consts: usize,
     module: Option<cranelift_jit::JITModule>,
@@ -156,14 +156,12 @@ impl Native {
         all.push((l.shape, l.numbers.len(), Arc::clone(&slot)));
         // The compile runs without the cache held: other shapes compile meanwhile.
         drop(all);
-        let (program, numbers, made) = (p.clone(), l.numbers.clone(), Arc::clone(&slot));
-        let (shape, eval_count, range_at) = (l.shape, l.eval_count, l.range_at);
+        let (program, layout, made) = (p.clone(), l.clone(), Arc::clone(&slot));
         let work = move || {
             // A code generator that panics leaves the interpreter running, never a slot that a
             // build of the same shape would wait on for ever.
-            let compiled = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
-                compile::compile(&program, shape, &numbers, eval_count, range_at)
-            }));
+            let compiled =
+                std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| compile::compile(&program, &layout)));
             made.set(compiled.unwrap_or_else(|_| Err("the code generator failed".into())).map(Arc::new));
         };
         let spawned =
@@ -183,7 +181,7 @@ impl Native {
     }
 }
 
-/// The program's native evaluation (`Program::eval`, `live`, `within`, `rk4_step`, `end` call
+/// The program's native evaluation (`Program::eval`, `live`, `within`, `step_end` call
 /// these when the program has native code).
 impl NativeCode for Native {
     fn ready_flag(&self) -> Arc<std::sync::atomic::AtomicBool> {
@@ -255,68 +253,41 @@ impl NativeCode for Native {
     }
 
     /// A whole RK4 step (`solver::rk4_step`) from (t, x0) with rates `k1` over `h` (machine
-    /// time) into `x1`; `v` is scratch. Buffers sized for `p` (checked by the caller).
-    #[allow(clippy::too_many_arguments)]
-    fn step(
+    /// time) into `x1`, put back within its stops (`Program::clamp`), and the step's end at
+    /// problem time `tp`: every signal into `v`, the rates into `f1`, the modes the signals call
+    /// for into `out`. Returns (the modes differ from `modes`, every amplifier within ±1).
+    /// Buffers sized for `p` (checked by the caller).
+    fn step_end(
         &self,
         p: &Program,
-        t: f64,
-        h: f64,
+        at: StepAt,
         x0: &[f64],
         k1: &[f64],
-        x1: &mut [f64],
-        v: &mut [f64],
+        end: StepEnd,
         modes: &Modes,
         held: &[f64],
-    ) {
+    ) -> (bool, bool) {
+        let StepEnd { x1, f1, v, out } = end;
         let frame = Frame {
-            pp: p.piece_time(t),
+            tp: at.tp,
+            pp: p.piece_time(at.t),
             x: x0.as_ptr(),
             v: v.as_mut_ptr(),
             dx: k1.as_ptr() as *mut f64,
             switches: modes.switches.as_ptr(),
             stops: modes.stops.as_ptr(),
             held: held.as_ptr(),
-            t,
-            h,
-            x1: x1.as_mut_ptr(),
-            ..Frame::new(p, &self.consts)
-        };
-        // SAFETY: as for `eval`; the step reads x0 and k1 and writes x1, each a state vector
-        // of the program's size, and the signal buffer.
-        unsafe { (self.code().step)(&frame) }
-    }
-
-    /// At a step's end: the whole evaluation into `v` and `dx`, then the modes the signals
-    /// call for into `out`. Returns (modes differ from `modes`, every amplifier within ±1).
-    #[allow(clippy::too_many_arguments)]
-    fn end(
-        &self,
-        p: &Program,
-        tp: f64,
-        pp: f64,
-        x: &[f64],
-        v: &mut [f64],
-        dx: &mut [f64],
-        modes: &Modes,
-        held: &[f64],
-        out: &mut Modes,
-    ) -> (bool, bool) {
-        let frame = Frame {
-            tp,
-            pp,
-            x: x.as_ptr(),
-            v: v.as_mut_ptr(),
-            dx: dx.as_mut_ptr(),
-            switches: modes.switches.as_ptr(),
-            stops: modes.stops.as_ptr(),
-            held: held.as_ptr(),
             out_switches: out.switches.as_mut_ptr(),
             out_stops: out.stops.as_mut_ptr(),
+            t: at.t,
+            h: at.h,
+            x1: x1.as_mut_ptr(),
+            f1: f1.as_mut_ptr(),
             ..Frame::new(p, &self.consts)
         };
-        // SAFETY: as for `eval` and `live` together.
-        let bits = unsafe { (self.code().end)(&frame) };
+        // SAFETY: as for `eval` and `live` together; the step reads x0 and k1 and writes x1 and
+        // f1, each a state vector of the program's size, and the signal buffer.
+        let bits = unsafe { (self.code().step)(&frame) };
         (bits & 1 != 0, bits & 2 != 0)
     }
 }
