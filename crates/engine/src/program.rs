@@ -60,14 +60,8 @@ pub struct Program {
     pub(crate) native_ready: Arc<std::sync::atomic::AtomicBool>,
 }
 
-/// A step as native code takes it: from machine time `t`, of `h`, its end at problem time `tp`
-/// (the end's own instant, which `t + h` may miss by an ulp).
-#[derive(Debug, Clone, Copy)]
-pub(crate) struct StepAt {
-    pub t: f64,
-    pub h: f64,
-    pub tp: f64,
-}
+/// The largest |state| a run takes for sane: one beyond it (or a NaN) has diverged.
+pub(crate) const SANE: f64 = 1e12;
 
 /// What a step's end writes: the new state, its rates, the signals there and the modes they
 /// call for.
@@ -103,19 +97,24 @@ pub(crate) trait NativeCode: std::fmt::Debug + Send + Sync {
     );
     /// The modes `v` calls for into `out`; whether they differ from `now`.
     fn live(&self, p: &Program, x: &[f64], v: &[f64], now: &Modes, out: &mut Modes) -> bool;
-    /// A whole RK4 step from (t, x0) with rates `k1` into `end.x1`, put back within its stops,
-    /// and its end: the signals, the rates and the modes they call for (`Program::step_end`).
-    /// Returns (the modes differ from `modes`, every amplifier within ±1).
+    /// A whole RK4 step from (t, x0) over `h` (machine time) with rates `k1` into `end.x1`, put
+    /// back within its stops, and its end at problem time `tp` (the step's pieces those of
+    /// `pp`): the signals, the rates and the modes they call for (`Program::step_end`). Returns
+    /// (the modes differ from `modes`, every amplifier within ±1, every state within ±`SANE`).
+    /// Times are passed apart, each in a register.
     fn step_end(
         &self,
         p: &Program,
-        at: StepAt,
+        t: f64,
+        h: f64,
+        tp: f64,
+        pp: f64,
         x0: &[f64],
         k1: &[f64],
         end: StepEnd,
         modes: &Modes,
         held: &[f64],
-    ) -> (bool, bool);
+    ) -> (bool, bool, bool);
     /// Whether every amplifier is within ±1 in `v` and every watched input within its range.
     fn within(&self, p: &Program, v: &[f64]) -> bool;
 }
@@ -130,11 +129,17 @@ impl Program {
     /// landed for; no step is that short.
     #[inline]
     pub(crate) fn piece_time(&self, piece_at: f64) -> f64 {
+        self.piece_of(self.problem_time(piece_at))
+    }
+
+    /// The problem time whose pieces hold for a step begun at problem time `tp`
+    /// (`piece_time`, from its division).
+    #[inline]
+    pub(crate) fn piece_of(&self, tp: f64) -> f64 {
         if self.time_scale == 1.0 {
-            piece_at
+            tp
         } else {
-            let pp = piece_at / self.time_scale;
-            pp + pp.abs() * (4.0 * f64::EPSILON)
+            tp + tp.abs() * (4.0 * f64::EPSILON)
         }
     }
 

@@ -40,7 +40,7 @@ fn step(
         p.clamp(x1);
         p.end(t1, t, x1, &mut w.v, f1, modes, held, live)
     } else {
-        p.step_end((t, h, t1), x0, (x1, f1), w, modes, held, live)
+        p.step_end(t, h, t1, x0, (x1, f1), w, modes, held, live)
     }
 }
 
@@ -162,6 +162,8 @@ fn plain_steps(
     live: &mut Modes,
 ) -> Result<bool, RunError> {
     let (p, beta) = (sim.p, sim.beta());
+    // The problem time of the step's start: the one before's end.
+    let mut tp = p.problem_time(*t);
     loop {
         let mut g = *grid;
         while g as f64 * c.h0 <= *t + c.tol {
@@ -172,16 +174,19 @@ fn plain_steps(
             return Ok(false);
         }
         let h = t1 - *t;
-        let (differs, within) = p.step_end((*t, h, t1), &sim.x, (x1, f1), &mut sim.w, &sim.modes, &sim.held, live);
+        let tp1 = p.problem_time(t1);
+        let times = [tp1, p.piece_of(tp)];
+        let (differs, within, sane) =
+            p.step_end_at(*t, h, t1, times, &sim.x, (x1, f1), &mut sim.w, &sim.modes, &sim.held, live);
         if check_modes && differs {
             return Ok(false);
         }
         sim.count_step(t1, h)?;
         std::mem::swap(&mut sim.x, x1);
         std::mem::swap(&mut sim.w.k[0], f1);
-        (*t, *grid) = (t1, g);
+        (*t, *grid, tp) = (t1, g, tp1);
         sim.within = within;
-        if sim.finish_instant(t1) || sim.diverged().is_some() {
+        if sim.finish_instant(tp1) || (sane != Some(true) && sim.diverged().is_some()) {
             return Ok(true);
         }
     }

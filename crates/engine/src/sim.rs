@@ -10,7 +10,7 @@
 use crate::config::{RunConfig, RunError};
 use crate::machine::Machine;
 use crate::overload::Lamps;
-use crate::program::{Modes, Program};
+use crate::program::{Modes, Program, SANE};
 use crate::recorder::{Divergence, Event, Run};
 use crate::solver::Work;
 use crate::tape::Tape;
@@ -282,7 +282,7 @@ impl<'m> RunInProgress<'m> {
     /// the modes the signals call for unchanged already. True to halt.
     pub fn instant(&mut self, t: f64, landing: bool, rates_valid: bool, settled: bool) -> bool {
         if settled && !landing && rates_valid && !self.p.has_instant_work() {
-            return self.finish_instant(t); // the common step: nothing but lamps and recorder
+            return self.finish_instant(self.p.problem_time(t)); // the common step: nothing but lamps and recorder
         }
         // Where the pens may jump, the recorder can keep both sides (`RunConfig::knots`).
         let before = (self.tape.wants_knots() && (landing || !settled)).then(|| self.tape.pens_of(&self.w.v));
@@ -311,13 +311,12 @@ impl<'m> RunInProgress<'m> {
         if let Some(before) = before {
             self.tape.knot(t / self.beta(), before, &self.w.v);
         }
-        self.finish_instant(t)
+        self.finish_instant(self.p.problem_time(t))
     }
 
-    /// Every instant's last work, all the common one has: the lamps, a sample due now. True
-    /// when the run halts on an overload.
-    pub fn finish_instant(&mut self, t: f64) -> bool {
-        let tp = self.p.problem_time(t);
+    /// Every instant's last work, all the common one has: the lamps, a sample due now (at
+    /// problem time `tp`). True when the run halts on an overload.
+    pub fn finish_instant(&mut self, tp: f64) -> bool {
         let within = self.within.take().or_else(|| self.p.within(&self.w.v));
         // Native code's `within` covers the input ranges too.
         let over =
@@ -364,10 +363,10 @@ impl<'m> RunInProgress<'m> {
     #[inline]
     pub fn diverged(&self) -> Option<usize> {
         // A NaN fails `≤`, so one pass without a branch per state finds both.
-        if self.x.iter().fold(true, |ok, x| ok & (x.abs() <= 1e12)) {
+        if self.x.iter().fold(true, |ok, x| ok & (x.abs() <= SANE)) {
             return None;
         }
-        self.x.iter().position(|x| x.is_nan() || x.abs() > 1e12)
+        self.x.iter().position(|x| x.is_nan() || x.abs() > SANE)
     }
 
     pub(crate) fn finish(self, t: f64, halted: bool) -> Run {

@@ -2,7 +2,7 @@
 //! and Dormand–Prince 5(4) with its dense output. Both hold every mode through a step.
 #![allow(clippy::needless_range_loop)] // index loops read closest to the tableaux
 
-use crate::program::{Modes, Program, StepAt, StepEnd};
+use crate::program::{Modes, Program, StepEnd};
 
 /// Scratch space for one run, allocated once.
 pub(crate) struct Work {
@@ -31,9 +31,12 @@ impl Program {
     /// they call for into `out`). Natively one call, the end's evaluation on the values the
     /// step leaves in registers.
     #[allow(clippy::too_many_arguments)]
+    #[inline]
     pub(crate) fn step_end(
         &self,
-        (t, h, t1): (f64, f64, f64),
+        t: f64,
+        h: f64,
+        t1: f64,
         x0: &[f64],
         (x1, f1): (&mut [f64], &mut [f64]),
         w: &mut Work,
@@ -41,6 +44,28 @@ impl Program {
         held: &[f64],
         out: &mut Modes,
     ) -> (bool, Option<bool>) {
+        let (tp, pp) = (self.problem_time(t1), self.piece_time(t));
+        let (differs, within, _) = self.step_end_at(t, h, t1, [tp, pp], x0, (x1, f1), w, modes, held, out);
+        (differs, within)
+    }
+
+    /// `step_end` with the end's problem time and the step's piece time given, `[tp, pp]` (as a
+    /// run of plain steps knows them from the step before, without dividing again); and, third,
+    /// whether every state is within ±`SANE`, when native code can say.
+    #[allow(clippy::too_many_arguments)]
+    pub(crate) fn step_end_at(
+        &self,
+        t: f64,
+        h: f64,
+        t1: f64,
+        [tp, pp]: [f64; 2],
+        x0: &[f64],
+        (x1, f1): (&mut [f64], &mut [f64]),
+        w: &mut Work,
+        modes: &Modes,
+        held: &[f64],
+        out: &mut Modes,
+    ) -> (bool, Option<bool>, Option<bool>) {
         match self.ready_native() {
             Some(n) => {
                 let n_x = self.states.len();
@@ -57,15 +82,16 @@ impl Program {
                         && held.len() == self.held_len,
                     "buffers sized for another program"
                 );
-                let at = StepAt { t, h, tp: self.problem_time(t1) };
                 let Work { v, k, .. } = w;
-                let (differs, within) = n.step_end(self, at, x0, &k[0], StepEnd { x1, f1, v, out }, modes, held);
-                (differs, Some(within))
+                let end = StepEnd { x1, f1, v, out };
+                let (differs, within, sane) = n.step_end(self, t, h, tp, pp, x0, &k[0], end, modes, held);
+                (differs, Some(within), Some(sane))
             }
             None => {
                 rk4_step(self, t, h, x0, x1, w, modes, held);
                 self.clamp(x1);
-                self.end(t1, t, x1, &mut w.v, f1, modes, held, out)
+                let (differs, within) = self.end(t1, t, x1, &mut w.v, f1, modes, held, out);
+                (differs, within, None)
             }
         }
     }

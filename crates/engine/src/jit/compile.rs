@@ -7,14 +7,15 @@
 //!   within its range;
 //! - `pb_step`: a whole RK4 step from (t, x₀) with rates k₁, its three inner evaluations
 //!   inline, to x₁, computed as `solver::rk4_step` computes it and put back within its stops;
-//!   then, at the step's end, the whole evaluation, the lamps' check and the mode decision at
-//!   once, on the values in registers (`Program::step_end`).
+//!   then, at the step's end, the whole evaluation, the lamps' check, the mode decision and
+//!   whether every state is sane at once, on the values in registers (`Program::step_end`).
 
 use super::emitter::Emitter;
 use super::frame::Frame;
 use super::layout::Layout;
 use super::Code;
-use crate::program::Program;
+use crate::program::{Program, SANE};
+use cranelift_codegen::ir::condcodes::FloatCC;
 use cranelift_codegen::ir::types::{F64, I32};
 use cranelift_codegen::ir::{AbiParam, InstBuilder, MemFlagsData, UserFuncName, Value};
 use cranelift_codegen::settings::{self, Configurable};
@@ -218,11 +219,27 @@ fn body(
             }
             let out = e.b.ins().load(ptr, mf, frame, offset_of!(Frame, x1) as i32);
             e.store_pairs(&x1, out);
+            let sane = sane(e, &x1);
             let bits = end(e, p, frame, &x1, tp, all);
+            let sane = e.b.ins().ishl_imm_u(sane, 2);
+            let bits = e.b.ins().bor(bits, sane);
             e.b.ins().return_(&[bits]);
             c.all
         }
     }
+}
+
+/// 1 when every state in `xs` is within ±`SANE` (which a NaN is not), else 0.
+fn sane(e: &mut Emitter, xs: &[Value]) -> Value {
+    let bound = e.b.ins().f64const(SANE);
+    let level = xs
+        .iter()
+        .map(|&x| {
+            let a = e.b.ins().fabs(x);
+            e.b.ins().fcmp(FloatCC::LessThanOrEqual, a, bound)
+        })
+        .collect();
+    e.all(level)
 }
 
 /// At a step's end (problem time `tp`), from its state `xs`: every signal stored, the rates to

@@ -73,7 +73,12 @@ impl Emitter<'_, '_> {
             let below = self.b.ins().fcmp(FloatCC::LessThanOrEqual, u, hi);
             level.push(self.b.ins().band(above, below));
         }
-        // A tree of ands, not a chain: the compares run side by side.
+        self.all(level)
+    }
+
+    /// 1 when every one of the compares `level` holds (none: 1), else 0, as an I32: a tree of
+    /// ands, not a chain, so that the compares run side by side.
+    pub fn all(&mut self, mut level: Vec<Value>) -> Value {
         while level.len() > 1 {
             level = level.chunks(2).map(|c| if c.len() == 2 { self.b.ins().band(c[0], c[1]) } else { c[0] }).collect();
         }

@@ -24,7 +24,7 @@ pub mod walk;
 
 use frame::Frame;
 
-use crate::program::{Modes, NativeCode, Program, StepAt, StepEnd};
+use crate::program::{Modes, NativeCode, Program, StepEnd};
 use std::sync::Arc;
 
 impl Frame {
@@ -255,22 +255,25 @@ impl NativeCode for Native {
     /// A whole RK4 step (`solver::rk4_step`) from (t, x0) with rates `k1` over `h` (machine
     /// time) into `x1`, put back within its stops (`Program::clamp`), and the step's end at
     /// problem time `tp`: every signal into `v`, the rates into `f1`, the modes the signals call
-    /// for into `out`. Returns (the modes differ from `modes`, every amplifier within ±1).
-    /// Buffers sized for `p` (checked by the caller).
+    /// for into `out`. Returns (the modes differ from `modes`, every amplifier within ±1, every
+    /// state within ±`SANE`). Buffers sized for `p` (checked by the caller).
     fn step_end(
         &self,
         p: &Program,
-        at: StepAt,
+        t: f64,
+        h: f64,
+        tp: f64,
+        pp: f64,
         x0: &[f64],
         k1: &[f64],
         end: StepEnd,
         modes: &Modes,
         held: &[f64],
-    ) -> (bool, bool) {
+    ) -> (bool, bool, bool) {
         let StepEnd { x1, f1, v, out } = end;
         let frame = Frame {
-            tp: at.tp,
-            pp: p.piece_time(at.t),
+            tp,
+            pp,
             x: x0.as_ptr(),
             v: v.as_mut_ptr(),
             dx: k1.as_ptr() as *mut f64,
@@ -279,8 +282,8 @@ impl NativeCode for Native {
             held: held.as_ptr(),
             out_switches: out.switches.as_mut_ptr(),
             out_stops: out.stops.as_mut_ptr(),
-            t: at.t,
-            h: at.h,
+            t,
+            h,
             x1: x1.as_mut_ptr(),
             f1: f1.as_mut_ptr(),
             ..Frame::new(p, &self.consts)
@@ -288,7 +291,7 @@ impl NativeCode for Native {
         // SAFETY: as for `eval` and `live` together; the step reads x0 and k1 and writes x1 and
         // f1, each a state vector of the program's size, and the signal buffer.
         let bits = unsafe { (self.code().step)(&frame) };
-        (bits & 1 != 0, bits & 2 != 0)
+        (bits & 1 != 0, bits & 2 != 0, bits & 4 != 0)
     }
 }
 
