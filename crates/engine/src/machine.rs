@@ -464,6 +464,7 @@ pub(crate) fn lower(blocks: &[Box<dyn Component>], plan: &Plan, time_scale: f64)
         time_scale,
         native: Err("not lowered yet".into()),
         native_ready: Arc::default(),
+        native_step_ready: Arc::default(),
     };
     program.native = match plan.options.interpreted() {
         Some(why) => Err(why.into()),
@@ -471,7 +472,7 @@ pub(crate) fn lower(blocks: &[Box<dyn Component>], plan: &Plan, time_scale: f64)
             .map(|n| Arc::new(n) as Arc<dyn crate::program::NativeCode>),
     };
     if let Ok(n) = &program.native {
-        program.native_ready = n.ready_flag();
+        [program.native_step_ready, program.native_ready] = n.ready_flags();
     }
     program
 }

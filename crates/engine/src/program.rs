@@ -56,8 +56,10 @@ pub struct Program {
     pub(crate) time_scale: f64,
     /// The same evaluation as native code, or why there is none (the interpreter runs).
     pub(crate) native: Result<Arc<dyn NativeCode>, String>,
-    /// Raised once `native`'s code is made (`NativeCode::ready_flag`).
+    /// Raised once `native`'s code is made, and once its step is, which is made first
+    /// (`NativeCode::ready_flags`).
     pub(crate) native_ready: Arc<std::sync::atomic::AtomicBool>,
+    pub(crate) native_step_ready: Arc<std::sync::atomic::AtomicBool>,
 }
 
 /// The largest |state| a run takes for sane: one beyond it (or a NaN) has diverged.
@@ -77,9 +79,10 @@ pub(crate) struct StepEnd<'a> {
 /// program (checked by the caller); times are problem time.
 #[allow(clippy::too_many_arguments)]
 pub(crate) trait NativeCode: std::fmt::Debug + Send + Sync {
-    /// The flag raised once the code is made (it may be being compiled in the background:
-    /// until then the program interprets, to the same bits).
-    fn ready_flag(&self) -> Arc<std::sync::atomic::AtomicBool>;
+    /// The flags raised once the step is made and once all the code is (it may be being
+    /// compiled in the background, the step first: until each is made the program interprets
+    /// what it does, to the same bits).
+    fn ready_flags(&self) -> [Arc<std::sync::atomic::AtomicBool>; 2];
     /// Waits until the code is made, or says why it could not be.
     fn wait(&self) -> Result<(), &str>;
     /// The signals `v` and rates `dx` at (tp, x) (`full`: every block, else those the rates need).
@@ -248,6 +251,16 @@ impl Program {
     pub(crate) fn ready_native(&self) -> Option<&dyn NativeCode> {
         match &self.native {
             Ok(n) if self.native_ready.load(std::sync::atomic::Ordering::Acquire) => Some(&**n),
+            _ => None,
+        }
+    }
+
+    /// Native code for a whole step, when it is made: before the rest when the code is made in
+    /// the background, as a run spends its time there.
+    #[inline]
+    pub(crate) fn ready_step(&self) -> Option<&dyn NativeCode> {
+        match &self.native {
+            Ok(n) if self.native_step_ready.load(std::sync::atomic::Ordering::Acquire) => Some(&**n),
             _ => None,
         }
     }

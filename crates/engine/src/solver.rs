@@ -66,7 +66,7 @@ impl Program {
         held: &[f64],
         out: &mut Modes,
     ) -> (bool, Option<bool>, Option<bool>) {
-        match self.ready_native() {
+        match self.ready_step() {
             Some(n) => {
                 let n_x = self.states.len();
                 assert!(

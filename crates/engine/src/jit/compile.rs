@@ -1,4 +1,6 @@
-//! The compile driver: one Cranelift module per program shape, holding five functions.
+//! The compile driver: two Cranelift modules per program shape, the step's first (a run spends
+//! its time there, and may take it natively while the rest is being made), holding five
+//! functions.
 //!
 //! - `pb_eval`: one whole evaluation (every signal stored, the rates);
 //! - `pb_rates`: the rates alone (signals stored only where a called-back block reads them);
@@ -13,7 +15,7 @@
 use super::emitter::Emitter;
 use super::frame::Frame;
 use super::layout::Layout;
-use super::Code;
+use super::{Code, StepCode};
 use crate::program::{Program, SANE};
 use cranelift_codegen::ir::condcodes::FloatCC;
 use cranelift_codegen::ir::types::{F64, I32};
@@ -34,35 +36,43 @@ enum Entry {
     Step,
 }
 
-/// Compiles `p`; why not when the host has no code generator or the code cannot be made.
-pub(crate) fn compile(p: &Program, layout: &Layout) -> Result<Code, String> {
-    let Layout { numbers, eval_count, range_at, shape, .. } = layout;
-    let (shape, eval_count, range_at) = (*shape, *eval_count, *range_at);
-    if cfg!(not(target_pointer_width = "64")) {
-        return Err("native code is made only on 64-bit hosts".into());
-    }
-    let (mut module, imports) = module()?;
-    let ptr = module.target_config().pointer_type();
-    let fused = crate::components::sincos::pairs(&p.ops);
-    // Which signals a called-back block reads: even the rates-only evaluation stores those.
-    let mut read_back = vec![false; p.signals];
-    for (_, op) in &p.ops {
-        if !op.inline() {
-            for t in op.inputs() {
-                read_back[t.src as usize] = true;
+/// What every function of a program is compiled from: the program, its layout, the sine and
+/// cosine generators computed together, which signals are stored.
+struct Source<'a> {
+    p: &'a Program,
+    layout: &'a Layout,
+    fused: Vec<Option<usize>>,
+    all: Vec<bool>,
+    read_back: Vec<bool>,
+}
+
+impl<'a> Source<'a> {
+    fn new(p: &'a Program, layout: &'a Layout) -> Result<Source<'a>, String> {
+        if cfg!(not(target_pointer_width = "64")) {
+            return Err("native code is made only on 64-bit hosts".into());
+        }
+        // Which signals a called-back block reads: even the rates-only evaluation stores those.
+        let mut read_back = vec![false; p.signals];
+        for (_, op) in &p.ops {
+            if !op.inline() {
+                for t in op.inputs() {
+                    read_back[t.src as usize] = true;
+                }
             }
         }
+        let fused = crate::components::sincos::pairs(&p.ops);
+        Ok(Source { p, layout, fused, all: vec![true; p.signals], read_back })
     }
-    let all = vec![true; p.signals];
-    let mut ids: Vec<FuncId> = Vec::new();
-    let functions = [
-        ("pb_eval", Entry::Eval),
-        ("pb_rates", Entry::Rates),
-        ("pb_live", Entry::Live),
-        ("pb_within", Entry::Within),
-        ("pb_step", Entry::Step),
-    ];
-    for (name, what) in functions {
+
+    /// Function `name` (computing `what`) defined in `module`.
+    fn define(
+        &self,
+        module: &mut JITModule,
+        imports: [FuncId; 4],
+        (name, what): (&str, Entry),
+    ) -> Result<FuncId, String> {
+        let (p, l) = (self.p, self.layout);
+        let ptr = module.target_config().pointer_type();
         let mut ctx = module.make_context();
         ctx.func.signature.params.push(AbiParam::new(ptr));
         if matches!(what, Entry::Live | Entry::Within | Entry::Step) {
@@ -77,13 +87,14 @@ pub(crate) fn compile(p: &Program, layout: &Layout) -> Result<Code, String> {
             b.seal_block(entry);
             let frame = b.block_params(entry)[0];
             let refs = imports.map(|id| module.declare_func_in_func(id, b.func));
-            let mut e = Emitter::new(&mut b, frame, ptr, p.signals, refs, numbers, fused.clone());
+            let mut e = Emitter::new(&mut b, frame, ptr, p.signals, refs, &l.numbers, self.fused.clone());
             let mf = MemFlagsData::trusted();
             let field = |e: &mut Emitter, ty, off: usize| e.b.ins().load(ty, mf, frame, off as i32);
             let x = field(&mut e, ptr, offset_of!(Frame, x));
             let dx = field(&mut e, ptr, offset_of!(Frame, dx));
-            let counts = Counts { eval: eval_count, ranges: range_at, all: numbers.len() };
-            let expected = body(&mut e, what, (p, &layout.stops), frame, [x, dx], &counts, [&all, &read_back]);
+            let counts = Counts { eval: l.eval_count, ranges: l.range_at, all: l.numbers.len() };
+            let stored = [&self.all[..], &self.read_back[..]];
+            let expected = body(&mut e, what, (p, &l.stops), frame, [x, dx], &counts, stored);
             let used = e.next as usize;
             b.finalize(module.target_config());
             if used != expected {
@@ -103,8 +114,31 @@ pub(crate) fn compile(p: &Program, layout: &Layout) -> Result<Code, String> {
             }
         }
         module.clear_context(&mut ctx);
-        ids.push(id);
+        Ok(id)
     }
+}
+
+/// Compiles `p`'s whole step (`pb_step`), laid out as `layout`; why not when the host has no
+/// code generator or the code cannot be made.
+pub(crate) fn step_code(p: &Program, layout: &Layout) -> Result<StepCode, String> {
+    let source = Source::new(p, layout)?;
+    let (mut module, imports) = module()?;
+    let id = source.define(&mut module, imports, ("pb_step", Entry::Step))?;
+    module.finalize_definitions().map_err(failed)?;
+    // SAFETY: the function was defined above with the signature transmuted to, under the
+    // host's default calling convention, which is `extern "C"`'s.
+    let step = unsafe { std::mem::transmute::<*const u8, super::LiveFn>(module.get_finalized_function(id)) };
+    Ok(StepCode { step, module: Some(module) })
+}
+
+/// Compiles the rest of `p`'s code (`pb_eval`, `pb_rates`, `pb_live`, `pb_within`), as `step_code`.
+pub(crate) fn rest_code(p: &Program, layout: &Layout) -> Result<Code, String> {
+    let source = Source::new(p, layout)?;
+    let (mut module, imports) = module()?;
+    let functions =
+        [("pb_eval", Entry::Eval), ("pb_rates", Entry::Rates), ("pb_live", Entry::Live), ("pb_within", Entry::Within)];
+    let ids = functions.map(|f| source.define(&mut module, imports, f));
+    let ids: Vec<FuncId> = ids.into_iter().collect::<Result<_, _>>()?;
     module.finalize_definitions().map_err(failed)?;
     let code = |k: usize| module.get_finalized_function(ids[k]);
     // SAFETY: each function was defined above with the signature transmuted to, under the
@@ -115,9 +149,8 @@ pub(crate) fn compile(p: &Program, layout: &Layout) -> Result<Code, String> {
             rates: std::mem::transmute::<*const u8, super::EvalFn>(code(1)),
             live: std::mem::transmute::<*const u8, super::LiveFn>(code(2)),
             within: std::mem::transmute::<*const u8, super::LiveFn>(code(3)),
-            step: std::mem::transmute::<*const u8, super::LiveFn>(code(4)),
-            shape,
-            consts: numbers.len(),
+            shape: layout.shape,
+            consts: layout.numbers.len(),
             module: None,
         }
     };

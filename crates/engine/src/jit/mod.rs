@@ -54,25 +54,35 @@ impl Frame {
 type EvalFn = unsafe extern "C" fn(*const Frame);
 type LiveFn = unsafe extern "C" fn(*const Frame) -> u32;
 
-/// Compiled code for one program shape: a whole evaluation, one that computes only the rates
-/// (the inner stages of a step), the mode decision, and the lamps' check.
+/// A whole step compiled for one program shape, in a module of its own: made first, as a run
+/// spends its time there.
+pub(crate) struct StepCode {
+    step: LiveFn,
+    module: Option<cranelift_jit::JITModule>,
+}
+
+/// The rest of the code compiled for one program shape: a whole evaluation, one that computes
+/// only the rates (the inner stages of a step), the mode decision, and the lamps' check.
 pub(crate) struct Code {
     eval: EvalFn,
     rates: EvalFn,
     live: LiveFn,
     within: LiveFn,
-    step: LiveFn,
     shape: u64,
     consts: usize,
     module: Option<cranelift_jit::JITModule>,
 }
 
-// SAFETY: after `finalize_definitions` the module is never used again but to free its memory
+// SAFETY: after `finalize_definitions` a module is never used again but to free its memory
 // when the last program holding the code is dropped; the code itself is immutable and reads
 // only what each call's frame points to.
 unsafe impl Send for Code {}
 // SAFETY: as for `Send`: nothing in `Code` is mutated after it is built.
 unsafe impl Sync for Code {}
+// SAFETY: as for `Code`.
+unsafe impl Send for StepCode {}
+// SAFETY: as for `Code`.
+unsafe impl Sync for StepCode {}
 
 impl Drop for Code {
     fn drop(&mut self) {
@@ -84,9 +94,24 @@ impl Drop for Code {
     }
 }
 
+impl Drop for StepCode {
+    fn drop(&mut self) {
+        if let Some(m) = self.module.take() {
+            // SAFETY: as for `Code`.
+            unsafe { m.free_memory() };
+        }
+    }
+}
+
 impl std::fmt::Debug for Code {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         write!(f, "Code {{ shape: {:016x}, consts: {} }}", self.shape, self.consts)
+    }
+}
+
+impl std::fmt::Debug for StepCode {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "StepCode")
     }
 }
 
@@ -98,12 +123,15 @@ impl std::fmt::Debug for Code {
 #[derive(Debug, Default)]
 pub(crate) struct Codes(std::sync::Mutex<Vec<(u64, usize, Slot)>>);
 
-/// One shape's native code: being made (empty), made, or why it could not be; and a flag
-/// raised once it is made, which a program reads before every evaluation (one load, no call).
+/// One shape's native code: being made (empty), made, or why it could not be; its step, made
+/// first; and a flag raised once each is made, which a program reads before every evaluation
+/// (one load, no call).
 #[derive(Debug, Default)]
 pub(crate) struct Made {
     code: std::sync::OnceLock<Result<Arc<Code>, String>>,
     ready: Arc<std::sync::atomic::AtomicBool>,
+    step: std::sync::OnceLock<StepCode>,
+    step_ready: Arc<std::sync::atomic::AtomicBool>,
 }
 
 type Slot = Arc<Made>;
@@ -114,6 +142,28 @@ impl Made {
         let _ = self.code.set(code);
         if ok {
             self.ready.store(true, std::sync::atomic::Ordering::Release);
+        }
+    }
+
+    fn set_step(&self, step: StepCode) {
+        let _ = self.step.set(step);
+        self.step_ready.store(true, std::sync::atomic::Ordering::Release);
+    }
+
+    /// The step, then the rest, for `p` laid out as `l`; a code generator that panics leaves
+    /// the interpreter running, never a slot that a build of the same shape would wait on for
+    /// ever.
+    fn make(&self, p: &Program, l: &layout::Layout) {
+        fn guarded<T>(f: impl FnOnce() -> Result<T, String>) -> Result<T, String> {
+            std::panic::catch_unwind(std::panic::AssertUnwindSafe(f))
+                .unwrap_or_else(|_| Err("the code generator failed".into()))
+        }
+        match guarded(|| compile::step_code(p, l)) {
+            Ok(step) => {
+                self.set_step(step);
+                self.set(guarded(|| compile::rest_code(p, l)).map(Arc::new));
+            }
+            Err(why) => self.set(Err(why)),
         }
     }
 }
@@ -157,13 +207,7 @@ impl Native {
         // The compile runs without the cache held: other shapes compile meanwhile.
         drop(all);
         let (program, layout, made) = (p.clone(), l.clone(), Arc::clone(&slot));
-        let work = move || {
-            // A code generator that panics leaves the interpreter running, never a slot that a
-            // build of the same shape would wait on for ever.
-            let compiled =
-                std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| compile::compile(&program, &layout)));
-            made.set(compiled.unwrap_or_else(|_| Err("the code generator failed".into())).map(Arc::new));
-        };
+        let work = move || made.make(&program, &layout);
         let spawned =
             background && std::thread::Builder::new().name("patchboard-jit".into()).spawn(work.clone()).is_ok();
         if !spawned {
@@ -179,13 +223,21 @@ impl Native {
             _ => unreachable!("native code is called only once it is made"),
         }
     }
+
+    /// The step, once made (`Program::ready_step`).
+    fn step_code(&self) -> &StepCode {
+        match self.code.step.get() {
+            Some(step) => step,
+            None => unreachable!("a native step is taken only once it is made"),
+        }
+    }
 }
 
 /// The program's native evaluation (`Program::eval`, `live`, `within`, `step_end` call
 /// these when the program has native code).
 impl NativeCode for Native {
-    fn ready_flag(&self) -> Arc<std::sync::atomic::AtomicBool> {
-        Arc::clone(&self.code.ready)
+    fn ready_flags(&self) -> [Arc<std::sync::atomic::AtomicBool>; 2] {
+        [Arc::clone(&self.code.step_ready), Arc::clone(&self.code.ready)]
     }
 
     fn wait(&self) -> Result<(), &str> {
@@ -290,7 +342,7 @@ impl NativeCode for Native {
         };
         // SAFETY: as for `eval` and `live` together; the step reads x0 and k1 and writes x1 and
         // f1, each a state vector of the program's size, and the signal buffer.
-        let bits = unsafe { (self.code().step)(&frame) };
+        let bits = unsafe { (self.step_code().step)(&frame) };
         (bits & 1 != 0, bits & 2 != 0, bits & 4 != 0)
     }
 }
