@@ -185,8 +185,12 @@ fn plain_steps(
         std::mem::swap(&mut sim.x, x1);
         std::mem::swap(&mut sim.w.k[0], f1);
         (*t, *grid, tp) = (t1, g, tp1);
-        sim.within = within;
-        if sim.finish_instant(tp1) || (sane != Some(true) && sim.diverged().is_some()) {
+        // The instant's work, the lamps and the recorder, when there is any.
+        let quiet = sim.quiet(tp1, within);
+        if !quiet {
+            sim.within = within;
+        }
+        if (!quiet && sim.finish_instant(tp1)) || (sane != Some(true) && sim.diverged().is_some()) {
             return Ok(true);
         }
     }

@@ -314,6 +314,13 @@ impl<'m> RunInProgress<'m> {
         self.finish_instant(self.p.problem_time(t))
     }
 
+    /// Whether the common instant at problem time `tp`, every amplifier and watched input
+    /// within its range there (`within`), has nothing to do: no peaks kept, no sample due.
+    #[inline]
+    pub fn quiet(&self, tp: f64, within: Option<bool>) -> bool {
+        within == Some(true) && !self.cfg.peaks && !self.tape.due_at(tp)
+    }
+
     /// Every instant's last work, all the common one has: the lamps, a sample due now (at
     /// problem time `tp`). True when the run halts on an overload.
     pub fn finish_instant(&mut self, tp: f64) -> bool {

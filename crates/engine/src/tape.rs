@@ -79,12 +79,15 @@ impl Tape {
     /// there.
     #[inline]
     pub fn at(&mut self, tp: f64, v: &[f64]) {
-        while let Some(ts) = self.schedule.due() {
-            if ts > tp + self.tol {
-                break;
-            }
+        while let Some(ts) = self.schedule.due().filter(|&ts| ts <= tp + self.tol) {
             self.push(ts, v);
         }
+    }
+
+    /// Whether a sample is due at problem time `tp` (within the tolerance).
+    #[inline]
+    pub fn due_at(&self, tp: f64) -> bool {
+        self.schedule.due().is_some_and(|ts| ts <= tp + self.tol)
     }
 
     /// Records a sample at problem time `ts` from the signals `v` (the next one due).
