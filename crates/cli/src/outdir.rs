@@ -38,8 +38,7 @@ pub fn check(dir: &Path, owned: &dyn Fn(&str) -> bool, what: &str) -> anyhow::Re
         }
     }
     let tmp = temporary(dir);
-    std::fs::create_dir(&tmp)
-        .and_then(|()| std::fs::remove_dir(&tmp))
+    crate::signals::making(|| std::fs::create_dir(&tmp).and_then(|()| std::fs::remove_dir(&tmp)))
         .with_context(|| format!("cannot write {} beside {}", tmp.display(), dir.display()))
 }
 
@@ -80,7 +79,7 @@ pub fn write(dir: &Path, files: &[(String, Vec<u8>)]) -> anyhow::Result<()> {
     let tmp = temporary(dir);
     let _in_flight = crate::signals::InFlight::new(&tmp);
     let result = (|| -> std::io::Result<()> {
-        std::fs::create_dir_all(&tmp)?;
+        crate::signals::making(|| std::fs::create_dir_all(&tmp))?;
         for (f, bytes) in files {
             let path = tmp.join(f);
             std::fs::write(&path, bytes)?;

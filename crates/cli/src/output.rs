@@ -111,7 +111,7 @@ pub fn write_atomic(path: &Path, fill: impl FnOnce(&mut dyn Write) -> std::io::R
             let tmp = temporary(&target);
             let _in_flight = crate::signals::InFlight::new(&tmp);
             let result = (|| -> std::io::Result<()> {
-                let mut f = std::io::BufWriter::new(std::fs::File::create(&tmp)?);
+                let mut f = std::io::BufWriter::new(crate::signals::making(|| std::fs::File::create(&tmp))?);
                 fill(&mut f)?;
                 let f = f.into_inner().map_err(|e| e.into_error())?;
                 if let Ok(old) = std::fs::metadata(&target) {

@@ -25,6 +25,14 @@ impl InFlight {
     }
 }
 
+/// Runs `make`, which makes a listed temporary (or tries one and removes it again), while a
+/// signal cannot end the process: the signal thread takes the list's lock and holds it to the
+/// end, so a temporary is either not made yet, and never will be, or made and removed.
+pub fn making<T>(make: impl FnOnce() -> T) -> T {
+    let _listed = IN_FLIGHT.lock().unwrap_or_else(|p| p.into_inner());
+    make()
+}
+
 impl Drop for InFlight {
     fn drop(&mut self) {
         let mut all = IN_FLIGHT.lock().unwrap_or_else(|p| p.into_inner());
@@ -53,7 +61,9 @@ pub fn install() {
         let mut sig: libc::c_int = 0;
         // SAFETY: `set` is an initialised signal set, `sig` a valid place for the answer.
         if unsafe { libc::sigwait(&set, &mut sig) } == 0 {
-            for p in IN_FLIGHT.lock().unwrap_or_else(|p| p.into_inner()).drain(..) {
+            // The lock is held to the end: no temporary is made meanwhile (`making`).
+            let mut listed = IN_FLIGHT.lock().unwrap_or_else(|p| p.into_inner());
+            for p in listed.drain(..) {
                 remove(&p);
             }
             std::process::exit(128 + sig);

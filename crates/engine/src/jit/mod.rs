@@ -152,7 +152,8 @@ impl Made {
 
     /// The step, then the rest, for `p` laid out as `l`; a code generator that panics leaves
     /// the interpreter running, never a slot that a build of the same shape would wait on for
-    /// ever.
+    /// ever. Should the rest fail after the step was made, the step stays native (the same
+    /// numbers) and the program says why the rest is interpreted (`Program::interpreted`).
     fn make(&self, p: &Program, l: &layout::Layout) {
         fn guarded<T>(f: impl FnOnce() -> Result<T, String>) -> Result<T, String> {
             std::panic::catch_unwind(std::panic::AssertUnwindSafe(f))
