@@ -63,17 +63,33 @@ fn a_smooth_patch_moves_with_its_inputs_as_its_runs_at_either_side_say() {
     }
 }
 
+/// The run beside its sensitivities takes every step through the general loop, with all its
+/// bookkeeping; a run alone takes its plain steps in a loop of their own (`rk4::plain_steps`),
+/// each natively in one call. Both are the same run to the bit: through Figure 4's switches
+/// and stops; on the time-scaled Lorenz patch, read between its steps, its peaks kept; and
+/// overloaded. Natively and interpreted.
 #[test]
 fn the_run_beside_its_sensitivities_is_the_run_to_the_bit() {
-    let cfg = RunConfig { t_end: 10.0, dt: 1e-3, sample: 0.01, ..RunConfig::default() };
-    for interpret in [false, true] {
-        let patch = Patch::load(&root().join("patches/fig4-baseline.yaml")).unwrap();
-        let m = Machine::build(&patch, &BuildOptions { interpret, ..BuildOptions::default() }).unwrap();
-        let plain = m.run(&cfg).unwrap();
-        let r = m.run_sensitive(&cfg, &["speed_ratio"]).unwrap();
-        assert_eq!(r.run.recording, plain.recording, "interpret: {interpret}");
-        assert_eq!(r.run.events, plain.events);
-        assert_eq!(r.sensitivities[0].recording.as_ref().unwrap().t, plain.recording.t);
+    let cfg = |sample: f64, peaks: bool| RunConfig { t_end: 10.0, dt: 1e-3, sample, peaks, ..RunConfig::default() };
+    let cases = [
+        ("patches/fig4-baseline.yaml", "speed_ratio", cfg(0.01, false), None),
+        ("examples/textbook/lorenz.yaml", "rho", cfg(0.0037, true), None),
+        ("examples/textbook/lorenz.yaml", "sigma", cfg(0.01, true), Some(("rho", 45.0))),
+    ];
+    for (path, wrt, cfg, setting) in cases {
+        for interpret in [false, true] {
+            let patch = Patch::load(&root().join(path)).unwrap();
+            let mut m = Machine::build(&patch, &BuildOptions { interpret, ..BuildOptions::default() }).unwrap();
+            if let Some((name, value)) = setting {
+                m.set(name, InputValue::Number(value)).unwrap();
+            }
+            let plain = m.run(&cfg).unwrap();
+            let r = m.run_sensitive(&cfg, &[wrt]).unwrap();
+            assert_eq!(r.run, plain, "{path}, interpret: {interpret}");
+            assert_eq!(r.sensitivities[0].recording.as_ref().unwrap().t, plain.recording.t);
+            assert_eq!(setting.is_some(), !plain.overloads.is_empty(), "{path}: overloaded only with ρ = 45");
+            assert_eq!(cfg.peaks, !plain.peaks.is_empty());
+        }
     }
 }
 
