@@ -8,8 +8,8 @@
 //! Where the engine takes no derivative (a lag on the reading, a patch that keeps values
 //! between instants or jumps where nothing is located, a switch without an event function, a
 //! parameter that moves a command's breakpoint) the reason comes back instead, and the caller
-//! takes differences of runs (the fit does so silently: which Jacobians were exact is not yet
-//! in the report).
+//! takes differences of runs; the report counts which Jacobians were exact and why the others
+//! were not (`Model::noted`).
 
 use crate::catalogue::Effect;
 use crate::model::{check, Model, SimError};

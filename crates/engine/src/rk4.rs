@@ -40,7 +40,9 @@ fn step(
         p.clamp(x1);
         p.end(t1, t, x1, &mut w.v, f1, modes, held, live)
     } else {
-        p.step_end(t, h, t1, x0, (x1, f1), w, modes, held, live)
+        let times = [p.problem_time(t1), p.piece_time(t)];
+        let (differs, within, _) = p.step_end(t, h, t1, times, x0, (x1, f1), w, modes, held, live);
+        (differs, within)
     }
 }
 
@@ -177,7 +179,7 @@ fn plain_steps(
         let tp1 = p.problem_time(t1);
         let times = [tp1, p.piece_of(tp)];
         let (differs, within, sane) =
-            p.step_end_at(*t, h, t1, times, &sim.x, (x1, f1), &mut sim.w, &sim.modes, &sim.held, live);
+            p.step_end(*t, h, t1, times, &sim.x, (x1, f1), &mut sim.w, &sim.modes, &sim.held, live);
         if check_modes && differs {
             return Ok(false);
         }

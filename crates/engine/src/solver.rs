@@ -28,32 +28,13 @@ impl Program {
     /// A whole RK4 step from (t, x0) over `h` (machine time), `w.k[0]` the rates at its start,
     /// into `x1`, put back within its stops (`Program::clamp`), and its end at machine time
     /// `t1` as `Program::end` gives it (the signals into `w.v`, the rates into `f1`, the modes
-    /// they call for into `out`). Natively one call, the end's evaluation on the values the
-    /// step leaves in registers.
+    /// they call for into `out`); `[tp, pp]` are the end's problem time and the step's piece
+    /// time (`problem_time(t1)`, `piece_time(t)`, which a run of plain steps knows from the
+    /// step before without dividing again). Returns (the modes differ, every amplifier within,
+    /// every state within ±`SANE`), the last two when native code can say. Natively one call,
+    /// the end's evaluation on the values the step leaves in registers.
     #[allow(clippy::too_many_arguments)]
-    #[inline]
     pub(crate) fn step_end(
-        &self,
-        t: f64,
-        h: f64,
-        t1: f64,
-        x0: &[f64],
-        (x1, f1): (&mut [f64], &mut [f64]),
-        w: &mut Work,
-        modes: &Modes,
-        held: &[f64],
-        out: &mut Modes,
-    ) -> (bool, Option<bool>) {
-        let (tp, pp) = (self.problem_time(t1), self.piece_time(t));
-        let (differs, within, _) = self.step_end_at(t, h, t1, [tp, pp], x0, (x1, f1), w, modes, held, out);
-        (differs, within)
-    }
-
-    /// `step_end` with the end's problem time and the step's piece time given, `[tp, pp]` (as a
-    /// run of plain steps knows them from the step before, without dividing again); and, third,
-    /// whether every state is within ±`SANE`, when native code can say.
-    #[allow(clippy::too_many_arguments)]
-    pub(crate) fn step_end_at(
         &self,
         t: f64,
         h: f64,
