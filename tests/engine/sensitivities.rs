@@ -1,10 +1,14 @@
 //! A run's sensitivities (∂pen/∂p stepped beside the run) against what they are the
 //! derivative of: closed forms where there are some, central differences of whole runs
 //! elsewhere — on a smooth patch, across a relay's switches, on a stop, and through the
-//! steering gear's limiters, dead band, stops and stick–slip comparators.
+//! steering gear's limiters, dead band, stops and stick–slip comparators. Each both ways a
+//! stage's derivative is taken: chained through the blocks' partials, and by each
+//! direction's program evaluated there (`Way`).
 
 use crate::support::root;
-use patchboard_engine::{BuildOptions, Machine, Method, Recording, RunConfig, SensitivityError};
+use patchboard_engine::{BuildOptions, Machine, Method, Recording, RunConfig, SensitivityError, Way};
+
+const WAYS: [Way; 2] = [Way::Chained, Way::Differenced];
 use patchboard_patch::{InputValue, Patch};
 
 fn inline(text: &str) -> Machine {
@@ -51,14 +55,16 @@ fn spring() -> Machine {
 /// them (every 3.7 ms at a step of 1 ms).
 #[test]
 fn a_smooth_patch_moves_with_its_inputs_as_its_runs_at_either_side_say() {
-    let m = spring();
-    for sample in [0.01, 0.0037] {
-        let cfg = RunConfig { t_end: 10.0, dt: 1e-3, sample, ..RunConfig::default() };
-        let r = m.run_sensitive(&cfg, &["omega", "zeta"]).unwrap();
-        for s in &r.sensitivities {
-            let want = central(&m, &cfg, &s.name, 1e-5 * m.number(&s.name).unwrap());
-            let gap = relative_gap(s.recording.as_ref().unwrap(), &want);
-            assert!(gap < 1e-6, "∂/∂{} every {sample} s: {gap:e} of its largest value apart", s.name);
+    for way in WAYS {
+        let m = spring();
+        for sample in [0.01, 0.0037] {
+            let cfg = RunConfig { t_end: 10.0, dt: 1e-3, sample, ..RunConfig::default() };
+            let r = m.run_sensitive_by(&cfg, &["omega", "zeta"], way).unwrap();
+            for s in &r.sensitivities {
+                let want = central(&m, &cfg, &s.name, 1e-5 * m.number(&s.name).unwrap());
+                let gap = relative_gap(s.recording.as_ref().unwrap(), &want);
+                assert!(gap < 1e-6, "∂/∂{} every {sample} s: {gap:e} of its largest value apart", s.name);
+            }
         }
     }
 }
@@ -98,45 +104,53 @@ fn the_run_beside_its_sensitivities_is_the_run_to_the_bit() {
 /// switch the tangent would not turn at the corners with the state.
 #[test]
 fn across_a_relays_switches_the_tangent_jumps_as_the_corners_move() {
-    let m = inline(
-        "inputs: {rate: {default: 0.7}}\ncomponents:\n  r: {kind: relay, input: x, on: 0.8, off: -0.8}\n  k: {kind: pot, input: r, expression: rate}\n  x: {kind: integrator, inputs: [k]}\npens: [{id: x, signal: x}, {id: r, signal: r}]\n",
-    );
-    let rate = 0.7;
-    for sample in [0.01, 0.0037] {
-        let cfg = RunConfig { t_end: 20.0, dt: 1e-3, sample, ..RunConfig::default() };
-        let r = m.run_sensitive(&cfg, &["rate"]).unwrap();
-        let tan = r.sensitivities[0].recording.as_ref().unwrap().column("x").unwrap();
-        let (x, relay) = (r.run.recording.column("x").unwrap(), r.run.recording.column("r").unwrap());
-        let corners: Vec<f64> = r.run.events.iter().map(|e| e.t).collect();
-        assert!(corners.len() >= 4, "{corners:?}");
-        let mut checked = 0;
-        for (i, &t) in r.run.recording.t.iter().enumerate() {
-            if corners.iter().any(|c| (c - t).abs() < 2e-3) {
-                continue;
+    for way in WAYS {
+        let m = inline(
+            "inputs: {rate: {default: 0.7}}\ncomponents:\n  r: {kind: relay, input: x, on: 0.8, off: -0.8}\n  k: {kind: pot, input: r, expression: rate}\n  x: {kind: integrator, inputs: [k]}\npens: [{id: x, signal: x}, {id: r, signal: r}]\n",
+        );
+        let rate = 0.7;
+        for sample in [0.01, 0.0037] {
+            let cfg = RunConfig { t_end: 20.0, dt: 1e-3, sample, ..RunConfig::default() };
+            let r = m.run_sensitive_by(&cfg, &["rate"], way).unwrap();
+            let tan = r.sensitivities[0].recording.as_ref().unwrap().column("x").unwrap();
+            let (x, relay) = (r.run.recording.column("x").unwrap(), r.run.recording.column("r").unwrap());
+            let corners: Vec<f64> = r.run.events.iter().map(|e| e.t).collect();
+            assert!(corners.len() >= 4, "{corners:?}");
+            let mut checked = 0;
+            for (i, &t) in r.run.recording.t.iter().enumerate() {
+                if corners.iter().any(|c| (c - t).abs() < 2e-3) {
+                    continue;
+                }
+                let slope = -rate * relay[i]; // ẋ
+                let want = t * slope / rate;
+                let got = tan[i];
+                assert!(
+                    (got - want).abs() < 1e-6 * t.max(1.0),
+                    "t = {t}: ∂x/∂rate = {got} (want {want}, x = {})",
+                    x[i]
+                );
+                checked += 1;
             }
-            let slope = -rate * relay[i]; // ẋ
-            let want = t * slope / rate;
-            let got = tan[i];
-            assert!((got - want).abs() < 1e-6 * t.max(1.0), "t = {t}: ∂x/∂rate = {got} (want {want}, x = {})", x[i]);
-            checked += 1;
+            assert!(checked as f64 > 0.95 * 20.0 / sample, "{checked} samples away from the corners");
         }
-        assert!(checked as f64 > 0.95 * 20.0 / sample, "{checked} samples away from the corners");
     }
 }
 
 /// ẋ = k until the stop at 0.5: x = min(k·t, 0.5), so ∂x/∂k = t until k·t = 0.5, then 0.
 #[test]
 fn on_a_stop_the_tangent_of_the_stopped_state_is_nought() {
-    let m = inline(
-        "inputs: {k: {default: 0.2}}\ncomponents:\n  one: {kind: constant, value: -1}\n  p: {kind: pot, input: one, expression: k}\n  x: {kind: integrator, inputs: [p], limits: [-1, 0.5]}\npens: [{id: x, signal: x}]\n",
-    );
-    let cfg = RunConfig { t_end: 5.0, dt: 1e-2, sample: 0.05, ..RunConfig::default() };
-    let r = m.run_sensitive(&cfg, &["k"]).unwrap();
-    let tan = r.sensitivities[0].recording.as_ref().unwrap().column("x").unwrap();
-    for (t, d) in r.run.recording.t.iter().zip(&tan) {
-        let want = if 0.2 * t < 0.5 { *t } else { 0.0 };
-        if (t - 2.5).abs() > 1e-9 {
-            assert!((d - want).abs() < 1e-6, "t = {t}: ∂x/∂k = {d}, want {want}");
+    for way in WAYS {
+        let m = inline(
+            "inputs: {k: {default: 0.2}}\ncomponents:\n  one: {kind: constant, value: -1}\n  p: {kind: pot, input: one, expression: k}\n  x: {kind: integrator, inputs: [p], limits: [-1, 0.5]}\npens: [{id: x, signal: x}]\n",
+        );
+        let cfg = RunConfig { t_end: 5.0, dt: 1e-2, sample: 0.05, ..RunConfig::default() };
+        let r = m.run_sensitive_by(&cfg, &["k"], way).unwrap();
+        let tan = r.sensitivities[0].recording.as_ref().unwrap().column("x").unwrap();
+        for (t, d) in r.run.recording.t.iter().zip(&tan) {
+            let want = if 0.2 * t < 0.5 { *t } else { 0.0 };
+            if (t - 2.5).abs() > 1e-9 {
+                assert!((d - want).abs() < 1e-6, "t = {t}: ∂x/∂k = {d}, want {want}");
+            }
         }
     }
 }
@@ -152,16 +166,18 @@ fn on_a_stop_the_tangent_of_the_stopped_state_is_nought() {
 /// 1e-7, 1e-8, which itself stays put).
 #[test]
 fn through_the_steering_gears_switches_and_stops_the_tangents_are_the_runs_differences() {
-    let mut m = load("patches/fig4-baseline.yaml");
-    m.set("speed_ratio", InputValue::Number(0.8)).unwrap(); // T_H's pot is at 1 at full speed
-    let cfg = RunConfig { t_end: 12.4, dt: 1e-3, sample: 0.01, ..RunConfig::default() };
-    let names = ["speed_ratio", "pot1", "pot4", "pot7", "pot24"];
-    let r = m.run_sensitive(&cfg, &names).unwrap();
-    assert!(r.run.events.len() > 10, "{} events", r.run.events.len());
-    for s in &r.sensitivities {
-        let want = central(&m, &cfg, &s.name, 1e-6 * m.number(&s.name).unwrap().abs().max(1.0));
-        let gap = relative_gap(s.recording.as_ref().unwrap_or_else(|e| panic!("{}: {e}", s.name)), &want);
-        assert!(gap < 1e-6, "∂/∂{}: {gap:e} of its largest value from central differences", s.name);
+    for way in WAYS {
+        let mut m = load("patches/fig4-baseline.yaml");
+        m.set("speed_ratio", InputValue::Number(0.8)).unwrap(); // T_H's pot is at 1 at full speed
+        let cfg = RunConfig { t_end: 12.4, dt: 1e-3, sample: 0.01, ..RunConfig::default() };
+        let names = ["speed_ratio", "pot1", "pot4", "pot7", "pot24"];
+        let r = m.run_sensitive_by(&cfg, &names, way).unwrap();
+        assert!(r.run.events.len() > 10, "{} events", r.run.events.len());
+        for s in &r.sensitivities {
+            let want = central(&m, &cfg, &s.name, 1e-6 * m.number(&s.name).unwrap().abs().max(1.0));
+            let gap = relative_gap(s.recording.as_ref().unwrap_or_else(|e| panic!("{}: {e}", s.name)), &want);
+            assert!(gap < 1e-6, "∂/∂{}: {gap:e} of its largest value from central differences", s.name);
+        }
     }
 }
 
@@ -172,18 +188,20 @@ fn through_the_steering_gears_switches_and_stops_the_tangents_are_the_runs_diffe
 /// its own event function, its least input, is read there.
 #[test]
 fn a_switch_a_command_turns_does_not_move_and_a_gate_follows_its_inputs() {
-    let m = inline(
-        "inputs: {k: {default: 0.5}, u: {default: {steps: [[1, 1]]}}}\ncomponents:\n  cmd: {kind: command, input: u}\n  half: {kind: constant, value: -0.5}\n  c: {kind: comparator, inputs: [cmd, half]}\n  p: {kind: pot, input: c, expression: k}\n  x: {kind: integrator, inputs: [p]}\n  x3: {kind: constant, value: -0.3}\n  c2: {kind: comparator, inputs: [x, x3]}\n  g: {kind: and, inputs: [c, c2]}\npens: [{id: x, signal: x}, {id: g, signal: g}]\n",
-    );
-    let cfg = RunConfig { t_end: 3.0, dt: 1e-2, sample: 0.05, ..RunConfig::default() };
-    let r = m.run_sensitive(&cfg, &["k"]).unwrap();
-    let rec = r.sensitivities[0].recording.as_ref().unwrap_or_else(|e| panic!("{e}"));
-    let tan = rec.column("x").unwrap();
-    for (t, d) in r.run.recording.t.iter().zip(&tan) {
-        let want = if *t <= 1.0 { *t } else { 2.0 - t };
-        assert!((d - want).abs() < 1e-6, "t = {t}: ∂x/∂k = {d}, want {want}");
+    for way in WAYS {
+        let m = inline(
+            "inputs: {k: {default: 0.5}, u: {default: {steps: [[1, 1]]}}}\ncomponents:\n  cmd: {kind: command, input: u}\n  half: {kind: constant, value: -0.5}\n  c: {kind: comparator, inputs: [cmd, half]}\n  p: {kind: pot, input: c, expression: k}\n  x: {kind: integrator, inputs: [p]}\n  x3: {kind: constant, value: -0.3}\n  c2: {kind: comparator, inputs: [x, x3]}\n  g: {kind: and, inputs: [c, c2]}\npens: [{id: x, signal: x}, {id: g, signal: g}]\n",
+        );
+        let cfg = RunConfig { t_end: 3.0, dt: 1e-2, sample: 0.05, ..RunConfig::default() };
+        let r = m.run_sensitive_by(&cfg, &["k"], way).unwrap();
+        let rec = r.sensitivities[0].recording.as_ref().unwrap_or_else(|e| panic!("{e}"));
+        let tan = rec.column("x").unwrap();
+        for (t, d) in r.run.recording.t.iter().zip(&tan) {
+            let want = if *t <= 1.0 { *t } else { 2.0 - t };
+            assert!((d - want).abs() < 1e-6, "t = {t}: ∂x/∂k = {d}, want {want}");
+        }
+        assert!(r.run.events.iter().any(|e| e.component == "g"), "{:?}", r.run.events);
     }
-    assert!(r.run.events.iter().any(|e| e.component == "g"), "{:?}", r.run.events);
 }
 
 #[test]
@@ -217,4 +235,41 @@ fn what_the_tangents_cannot_follow_is_refused_and_named() {
     let why = r.sensitivities[0].recording.as_ref().unwrap_err();
     assert!(why.contains("time scale"), "{why}");
     assert!(r.sensitivities[1].recording.is_ok());
+}
+
+/// What the chained stages multiply: each block's partials, its value's slope — central
+/// differences of its value, at points away from its kinks.
+#[test]
+fn every_blocks_partials_are_its_values_slope() {
+    use patchboard_engine::components::function::FunctionGenerator;
+    use patchboard_engine::components::{limiter::Limiter, At, Component, Function, Summer, Term};
+    let table = Function::Table(vec![(-1.0, -0.5), (0.0, 0.0), (0.5, 0.8), (1.0, 1.0)]);
+    let functions = [
+        Function::Abs,
+        Function::Sign,
+        Function::SqrtAbs,
+        Function::SignedSqrt,
+        Function::XAbsX,
+        Function::Square,
+        table,
+        Function::Log { decades: 4.0 },
+        Function::Exp { decades: 2.0 },
+        Function::Tanh { gain: 2.0 },
+    ];
+    let input = Term { src: 0, gain: 1.5 };
+    let mut blocks: Vec<Box<dyn Component>> =
+        functions.into_iter().map(|function| Box::new(FunctionGenerator { input, function }) as _).collect();
+    blocks.push(Box::new(Limiter { input, lo: -0.4, hi: 0.6 }));
+    blocks.push(Box::new(Summer { inputs: vec![input], scale: 2.0, limits: Some((-0.7, 0.3)), feedback: None }));
+    let (sw, held) = ([], []);
+    for block in &blocks {
+        for u in [-0.61, -0.37, 0.013, 0.21, 0.58] {
+            let value = |u: f64| block.value(&At { tp: 0.0, pp: 0.0, v: &[u], sw: &sw, held: &held });
+            let h = 1e-7;
+            let want = (value(u + h) - value(u - h)) / (2.0 * h);
+            let mut got = [f64::NAN];
+            assert!(block.partials(&At { tp: 0.0, pp: 0.0, v: &[u], sw: &sw, held: &held }, &mut got), "{block:?}");
+            assert!((got[0] - want).abs() < 1e-6 * want.abs().max(1.0), "{block:?} at {u}: {} against {want}", got[0]);
+        }
+    }
 }

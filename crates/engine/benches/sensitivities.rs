@@ -1,15 +1,21 @@
 //! What a Jacobian costs: the Figure 4 patch for 10 s of a 35° order (RK4, dt = 0.5 ms,
 //! recorded every 10 ms) with its sensitivities to four pots stepped alongside the run
 //! (`Machine::run_sensitive`), against the five runs that forward differences take (the run
-//! and one per pot), and against the run alone.
+//! and one per pot), and against the run alone; then with 6, 10 and 20 pots' (a Jacobian of
+//! the size a diagnosis of many parameters takes), each stage's derivative chained through the
+//! blocks and by differences of each direction's program (`Way`), against the run alone.
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use patchboard_engine::{BuildOptions, Machine, RunConfig};
+use patchboard_engine::{BuildOptions, Machine, RunConfig, Way};
 use patchboard_patch::{InputValue, Patch};
 use std::hint::black_box;
 use std::path::Path;
 
 const POTS: [&str; 4] = ["pot1", "pot4", "pot7", "pot24"];
+const TWENTY: [&str; 20] = [
+    "pot1", "pot2", "pot3", "pot4", "pot5", "pot6", "pot7", "pot8", "pot9", "pot10", "pot11", "pot12", "pot13",
+    "pot14", "pot15", "pot16", "pot17", "pot18", "pot24", "pot25",
+];
 
 fn bench(c: &mut Criterion) {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../patches/fig4-baseline.yaml");
@@ -37,6 +43,18 @@ fn bench(c: &mut Criterion) {
         })
     });
     g.finish();
+    // Both ways a stage's derivative is taken, around where the cheaper changes, and at twenty.
+    for n in [6, 10, 20] {
+        let mut g = c.benchmark_group(format!("fig4_jacobian_{n}_pots"));
+        g.sample_size(10);
+        g.bench_function("run_alone", |b| b.iter(|| black_box(m.run(black_box(&cfg)).expect("runs"))));
+        for (name, way) in [("chained", Way::Chained), ("differenced", Way::Differenced)] {
+            g.bench_function(name, |b| {
+                b.iter(|| black_box(m.run_sensitive_by(black_box(&cfg), &TWENTY[..n], way).expect("runs")))
+            });
+        }
+        g.finish();
+    }
 }
 
 criterion_group!(benches, bench);

@@ -36,7 +36,7 @@ fn step(
     live: &mut Modes,
 ) -> (bool, Option<bool>) {
     if staged {
-        crate::solver::rk4_step(p, t, h, x0, x1, w, modes, held);
+        crate::solver::rk4_step(p, (t, h, w.keep), x0, x1, w, modes, held);
         p.clamp(x1);
         p.end(t1, t, x1, &mut w.v, f1, modes, held, live)
     } else {
@@ -50,6 +50,7 @@ fn step(
 /// are stepped through each step and jump at each located mode change.
 pub(crate) fn run(sim: &mut RunInProgress, mut tangents: Option<&mut Tangents>) -> Result<(f64, bool), RunError> {
     let staged = tangents.is_some();
+    sim.w.keep = tangents.as_ref().is_some_and(|t| t.is_chained());
     let p = sim.p;
     let beta = sim.beta();
     let (h0, t_end) = (sim.cfg.dt * beta, sim.t_end());
@@ -107,7 +108,7 @@ pub(crate) fn run(sim: &mut RunInProgress, mut tangents: Option<&mut Tangents>) 
         sim.count_step(t_new, t_new - t)?;
         let hh = t_new - t;
         if let Some(tan) = tangents.as_deref_mut() {
-            tan.step(p, t, t_new, &x0, &sim.w.k, &x1, &f1, &sim.w.v, &sim.modes, &sim.held, event);
+            tan.step(p, t, t_new, &x0, (&sim.w.k, &sim.w.vk), &x1, &f1, &sim.w.v, &sim.modes, &sim.held, event);
         }
         let f0 = &sim.w.k[0];
         sim.tape.segment(p, &sim.modes, &sim.held, beta, t, t_new, &|theta, out| {

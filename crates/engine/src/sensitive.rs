@@ -22,7 +22,7 @@ use crate::machine::Machine;
 use crate::recorder::{sample_time, shortest, Recording, Run};
 use crate::settings::KnobKind;
 use crate::sim::RunInProgress;
-use crate::tangent::Tangents;
+use crate::tangent::{Tangents, Way};
 use patchboard_patch::InputValue;
 
 /// A run and its sensitivities, one per name asked for, in that order.
@@ -102,6 +102,12 @@ impl Machine {
     /// controls) or jumps where nothing is located (a switch on an analog control, a staircase,
     /// a sign function) is refused, saying which.
     pub fn run_sensitive(&self, cfg: &RunConfig, wrt: &[&str]) -> Result<SensitiveRun, SensitivityError> {
+        self.run_sensitive_by(cfg, wrt, Way::Cheaper)
+    }
+
+    /// As [`Machine::run_sensitive`], each stage's derivative taken the `way` asked for (the
+    /// same derivative either way; what it costs differs).
+    pub fn run_sensitive_by(&self, cfg: &RunConfig, wrt: &[&str], way: Way) -> Result<SensitiveRun, SensitivityError> {
         cfg.validate()?;
         if cfg.method != Method::Rk4 {
             return Err(SensitivityError::Unsupported("they are stepped with RK4 (method: rk4)".into()));
@@ -111,7 +117,7 @@ impl Machine {
         }
         let at = self.numbers(wrt)?;
         let mut tangents =
-            Tangents::new(self, cfg, &at).map_err(|(name, why)| SensitivityError::Setting { name, why })?;
+            Tangents::new(self, cfg, &at, way).map_err(|(name, why)| SensitivityError::Setting { name, why })?;
         let mut sim = RunInProgress::new(self, cfg);
         let halted = sim.start();
         tangents.instant(&self.program, 0.0, 0.0, None, false, &sim.x, &sim.w.v, &sim.w.k[0], &sim.modes, &sim.held);

@@ -7,6 +7,10 @@ use crate::program::{Modes, Program, StepEnd};
 /// Scratch space for one run, allocated once.
 pub(crate) struct Work {
     pub v: Vec<f64>,
+    /// The signals at RK4's three inner stages, each evaluated whole, where `keep` (for
+    /// tangents chained through the blocks there).
+    pub vk: [Vec<f64>; 3],
+    pub keep: bool,
     pub k: [Vec<f64>; 7],
     pub xt: Vec<f64>,
     pub y1: Vec<f64>,
@@ -17,6 +21,8 @@ impl Work {
         let n = p.state_count();
         Work {
             v: vec![0.0; p.signal_count()],
+            vk: std::array::from_fn(|_| vec![0.0; p.signal_count()]),
+            keep: false,
             k: std::array::from_fn(|_| vec![0.0; n]),
             xt: vec![0.0; n],
             y1: vec![0.0; n],
@@ -69,7 +75,7 @@ impl Program {
                 (differs, Some(within), Some(sane))
             }
             None => {
-                rk4_step(self, t, h, x0, x1, w, modes, held);
+                rk4_step(self, (t, h, false), x0, x1, w, modes, held);
                 self.clamp(x1);
                 let (differs, within) = self.end(t1, t, x1, &mut w.v, f1, modes, held, out);
                 (differs, within, None)
@@ -79,32 +85,36 @@ impl Program {
 }
 
 /// One RK4 step of size `h` from (t, x0), with `w.k[0]` the rate at (t, x0) under `modes`.
-/// Leaves the new state in `out` (the stages in `w.k[1..4]`).
+/// Leaves the new state in `out` (the stages in `w.k[1..4]`; `keep`: their signals in
+/// `w.vk`, each evaluated whole).
 #[inline]
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn rk4_step(
     p: &Program,
-    t: f64,
-    h: f64,
+    (t, h, keep): (f64, f64, bool),
     x0: &[f64],
     out: &mut [f64],
     w: &mut Work,
     modes: &Modes,
     held: &[f64],
 ) {
-    let Work { v, k, xt, .. } = w;
+    let Work { v, vk, k, xt, .. } = w;
     let [k1, k2, k3, k4, ..] = k;
     let stage = |xt: &mut [f64], k: &[f64], c: f64| {
         for ((s, x), k) in xt.iter_mut().zip(x0).zip(k) {
             *s = x + c * h * k;
         }
     };
+    let mut rates = |at: f64, xt: &[f64], i: usize, k: &mut [f64]| match keep {
+        true => p.eval(at, t, xt, &mut vk[i], k, modes, held),
+        false => p.rates(at, t, xt, v, k, modes, held),
+    };
     stage(xt, k1, 0.5);
-    p.rates(t + 0.5 * h, t, xt, v, k2, modes, held);
+    rates(t + 0.5 * h, xt, 0, k2);
     stage(xt, k2, 0.5);
-    p.rates(t + 0.5 * h, t, xt, v, k3, modes, held);
+    rates(t + 0.5 * h, xt, 1, k3);
     stage(xt, k3, 1.0);
-    p.rates(t + h, t, xt, v, k4, modes, held);
+    rates(t + h, xt, 2, k4);
     for ((((o, x), a), (b, c)), d) in out.iter_mut().zip(x0).zip(k1.iter()).zip(k2.iter().zip(k3.iter())).zip(k4.iter())
     {
         *o = x + h / 6.0 * (a + 2.0 * (b + c) + d);

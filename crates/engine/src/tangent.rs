@@ -13,7 +13,10 @@
 //!
 //! with every mode held as the run holds it: the difference quotient CVODES takes for a
 //! sensitivity right-hand side (Hindmarsh et al., ACM TOMS 31, 2005, §3.2), here along the
-//! tangent itself, so that the state moves by what p + δ would move it. The modes are the
+//! tangent itself, so that the state moves by what p + δ would move it. That costs about one
+//! evaluation a direction and stage; with many directions the same k′ᵢ = J(xᵢ)·sᵢ + ∂F/∂p is
+//! instead chained through the blocks' partials once for all of them at the run's own stage
+//! (`linear.rs`), and each direction costs a product ([`Way`]). The modes are the
 //! run's, so the tangent never straddles a switch; between located changes it is the
 //! derivative of the discrete solution the run records, to the quotient's ~1e-8 (on a step
 //! that ends on a change, its last stage and end are differenced a thousandth of the step
@@ -32,6 +35,7 @@
 //! [`Guard::margin`]: crate::components::Guard::margin
 
 use crate::config::RunConfig;
+use crate::linear::Linear;
 use crate::machine::Machine;
 use crate::program::{Modes, Program};
 use crate::recorder::Recording;
@@ -53,9 +57,11 @@ struct Dir {
     xt: Vec<f64>,
     vt: Vec<f64>,
     kt: Vec<f64>,
-    /// Its signals at the step's end.
-    ve: Vec<f64>,
+    /// The tangents of its signals at a sample; at the end of the step just taken, its
+    /// program's signals there (by differences) or its pens' tangents (chained, when a sample
+    /// is due there).
     dv: Vec<f64>,
+    ve: Vec<f64>,
     tape: Tape,
     /// How far past the located change just met (machine time) the tangent's rate is to be
     /// taken; nought between changes.
@@ -90,6 +96,9 @@ pub(crate) struct Tangents {
     sdx: Vec<f64>,
     x4: Vec<f64>,
     f4: Vec<f64>,
+    /// The derivative chained through the blocks, every direction's, where the stages are
+    /// chained; else each direction's program is evaluated at every stage (`Way`).
+    chain: Option<Linear>,
     /// Each switch's component id, for what is said.
     switch_ids: Vec<String>,
 }
@@ -97,11 +106,29 @@ pub(crate) struct Tangents {
 /// The relative step of the difference quotients: √ε.
 const REL: f64 = 1.4901161193847656e-8;
 
+/// How each stage's derivative is taken: by each direction's program evaluated there
+/// (`Differenced`, about one evaluation a direction), or chained through the blocks'
+/// partials once for every direction (`Chained`, about ten evaluations' worth of
+/// interpreted work a point, then a few products a direction); `Cheaper`: whichever costs
+/// less for so many directions ([`CHAINED_FROM`]). The same derivative either way, to the
+/// difference quotients' ~1e-8.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Way {
+    Cheaper,
+    Chained,
+    Differenced,
+}
+
+/// From how many directions the chain costs less than the differences, measured on the
+/// Figure 4 patch (`benches/sensitivities.rs`): where the program runs as native code (its
+/// evaluations cheap), and where it is interpreted.
+pub const CHAINED_FROM: [usize; 2] = [10, 3];
+
 impl Tangents {
     /// The tangents of `wrt` (each a name `Machine::set` takes and its value now) for a run of
     /// `m` by `cfg`: a direction that cannot be set at p ± δ is an error; one whose p + δ moves
     /// a command's breakpoint or the time scale has no derivative here (it is said why).
-    pub fn new(m: &Machine, cfg: &RunConfig, wrt: &[(String, f64)]) -> Result<Tangents, (String, String)> {
+    pub fn new(m: &Machine, cfg: &RunConfig, wrt: &[(String, f64)], way: Way) -> Result<Tangents, (String, String)> {
         let p = &m.program;
         let pens: Vec<_> = m.plan.pens.iter().map(|(pen, s)| (pen.clone(), *s)).collect();
         let (n, sig) = (p.state_count(), p.signal_count());
@@ -126,14 +153,27 @@ impl Tangents {
                 dk: std::array::from_fn(|_| vec![0.0; n]),
                 xt: vec![0.0; n],
                 vt: vec![0.0; sig],
-                ve: vec![0.0; sig],
                 kt: vec![0.0; n],
                 dv: vec![0.0; sig],
+                ve: vec![0.0; sig],
                 tape: Tape::new(p, cfg, pens.clone()),
                 lead: 0.0,
                 failed,
             });
         }
+        let chained = match way {
+            Way::Chained => true,
+            Way::Differenced => false,
+            Way::Cheaper => dirs.len() >= CHAINED_FROM[usize::from(!p.is_native())],
+        };
+        let chain = chained.then(|| {
+            let programs: Vec<_> = dirs.iter().map(|d| (&d.p, d.delta)).collect();
+            let (lin, unshaped) = Linear::new(p, &programs, pens.iter().map(|(_, s)| *s).collect());
+            for (d, why) in dirs.iter_mut().zip(unshaped) {
+                d.failed = d.failed.take().or(why);
+            }
+            lin
+        });
         Ok(Tangents {
             dirs,
             v_end: vec![0.0; sig],
@@ -146,11 +186,19 @@ impl Tangents {
             sdx: vec![0.0; n],
             x4: vec![0.0; n],
             f4: vec![0.0; n],
+            chain,
             switch_ids: p.guards.iter().map(|(s, _)| m.id(*s).to_string()).collect(),
         })
     }
 
-    /// After the run's step of `h` from (t, x0), its stages `k` (`k[0..4]`, RK4's), to `x1`
+    /// Whether each stage's derivative is chained through the blocks (the run then keeps its
+    /// inner stages' signals, `Work::keep`), rather than differenced.
+    pub fn is_chained(&self) -> bool {
+        self.chain.is_some()
+    }
+
+    /// After the run's step of `h` from (t, x0), its stages `k` (`k[0..4]`, RK4's; `vk` the
+    /// signals of the inner three, where the run keeps them: [`Tangents::is_chained`]), to `x1`
     /// with rates `f1` and signals `v1` there, every mode held as `modes`: each tangent
     /// stepped, and the samples strictly inside the step recorded. `event`: the step ends on
     /// a located mode change, whose event function may be a kink of the rates (a dead band
@@ -163,7 +211,7 @@ impl Tangents {
         t: f64,
         t1: f64,
         x0: &[f64],
-        k: &[Vec<f64>],
+        (k, vk): (&[Vec<f64>], &[Vec<f64>]),
         x1: &[f64],
         f1: &[f64],
         v1: &[f64],
@@ -175,14 +223,83 @@ impl Tangents {
         self.v_end.copy_from_slice(v1);
         self.f_end.copy_from_slice(f1);
         self.piece = t;
-        // The last stage and the end, on the located change when the step ends on one: their
-        // quotients taken a sliver back from it (the run's own rates there too).
+        // The last stage and the end, on the located change when the step ends on one: taken
+        // a sliver back from it.
         let back = if event { 1e-3 * h } else { 0.0 };
+        let st = Step { t, h, t1, back, x0, k, vk, x1, f1, v1, modes, held, event };
+        match self.chain.is_some() {
+            true => self.chained(p, &st),
+            false => self.differenced(p, &st),
+        }
+        self.inside(p, (t, t1), (x0, &k[0]), (x1, f1), modes, held);
+        for d in self.dirs.iter_mut().filter(|d| d.failed.is_none()) {
+            std::mem::swap(&mut d.s, &mut d.s1);
+            std::mem::swap(&mut d.ds, &mut d.ds1);
+        }
+    }
+
+    /// Each direction's tangent through the run's step `st`, its stages' rates and its end's
+    /// chained through the blocks at the run's own stages.
+    fn chained(&mut self, p: &Program, st: &Step) {
+        let Some(lin) = self.chain.as_mut() else { return };
+        let Step { t, h, t1, back, x0, k, vk, .. } = *st;
+        let (n, pp) = (x0.len(), p.piece_time(t));
+        for (i, c) in [0.5, 0.5, 1.0].into_iter().enumerate() {
+            // The run's own stage, and its signals there (the last moved back from a change).
+            let at = if i == 2 { t + h - back } else { t + c * h };
+            let v = if i == 2 && st.event {
+                for j in 0..n {
+                    self.sx[j] = (x0[j] + h * k[2][j]) - back * k[3][j];
+                }
+                p.eval(at, t, &self.sx, &mut self.sv, &mut self.sdx, st.modes, st.held);
+                &self.sv
+            } else {
+                &vk[i]
+            };
+            lin.at(p, (p.problem_time(at), pp), v, st.modes, st.held, false);
+            for (l, d) in self.dirs.iter_mut().enumerate() {
+                let prev = if i == 0 { &d.ds } else { &d.dk[i - 1] };
+                for ((x, s), r) in d.xt.iter_mut().zip(&d.s).zip(prev) {
+                    *x = s + c * h * r;
+                }
+                lin.rates(l, &d.xt, &mut d.dk[i]);
+            }
+        }
+        for d in &mut self.dirs {
+            let [dk2, dk3, dk4] = &d.dk;
+            for j in 0..n {
+                d.s1[j] = d.s[j] + h / 6.0 * (d.ds[j] + 2.0 * (dk2[j] + dk3[j]) + dk4[j]);
+            }
+        }
+        let ve = if st.event {
+            for j in 0..n {
+                self.sx[j] = st.x1[j] - back * st.f1[j];
+            }
+            p.eval(t1 - back, t, &self.sx, &mut self.sv, &mut self.sdx, st.modes, st.held);
+            &self.sv
+        } else {
+            st.v1
+        };
+        // The pens at the end, where a sample may fall on it.
+        let due = self.dirs.first().is_some_and(|d| d.tape.due_at(t1 / p.time_scale));
+        lin.at(p, (p.problem_time(t1 - back), pp), ve, st.modes, st.held, due);
+        for (l, d) in self.dirs.iter_mut().enumerate() {
+            lin.rates(l, &d.s1, &mut d.ds1);
+            if due {
+                lin.pens(l, &d.s1, &mut d.ve);
+            }
+        }
+    }
+
+    /// Each direction's tangent through the run's step `st`, its own program evaluated at the
+    /// run's stages moved along it (`Dir::step`).
+    fn differenced(&mut self, p: &Program, st: &Step) {
+        let Step { t, h, t1, back, x0, k, x1, f1, modes, held, .. } = *st;
         for j in 0..x0.len() {
             self.x4[j] = (x0[j] + h * k[2][j]) - back * k[3][j];
             self.sx[j] = x1[j] - back * f1[j];
         }
-        if event {
+        if st.event {
             p.rates(t + h - back, t, &self.x4, &mut self.sv, &mut self.f4, modes, held);
             p.rates(t1 - back, t, &self.sx, &mut self.sv, &mut self.sdx, modes, held);
         } else {
@@ -192,11 +309,6 @@ impl Tangents {
         let last = Last { back, t1, x4: &self.x4, f4: &self.f4, xe: &self.sx, fe: &self.sdx };
         for d in self.dirs.iter_mut().filter(|d| d.failed.is_none()) {
             d.step(t, h, x0, k, &last, modes, held);
-        }
-        self.inside(p, (t, t1), (x0, &k[0]), (x1, f1), modes, held);
-        for d in self.dirs.iter_mut().filter(|d| d.failed.is_none()) {
-            std::mem::swap(&mut d.s, &mut d.s1);
-            std::mem::swap(&mut d.ds, &mut d.ds1);
         }
     }
 
@@ -218,14 +330,21 @@ impl Tangents {
             let theta = ((ts * beta - t) / h).clamp(0.0, 1.0);
             hermite(h, theta, x0, f0, x1, f1, &mut self.sx);
             p.eval(ts * beta, t, &self.sx, &mut self.sv, &mut self.sdx, modes, held);
-            for d in &mut self.dirs {
-                if d.failed.is_none() {
-                    hermite(h, theta, &d.s, &d.ds, &d.s1, &d.ds1, &mut d.xt);
-                    for (x, s) in d.xt.iter_mut().zip(&self.sx) {
-                        *x = s + d.delta * *x;
+            if let Some(lin) = self.chain.as_mut() {
+                lin.at(p, (p.problem_time(ts * beta), p.piece_time(t)), &self.sv, modes, held, true);
+            }
+            for (l, d) in self.dirs.iter_mut().enumerate() {
+                hermite(h, theta, &d.s, &d.ds, &d.s1, &d.ds1, &mut d.xt);
+                match &self.chain {
+                    Some(lin) => lin.pens(l, &d.xt, &mut d.dv),
+                    None if d.failed.is_none() => {
+                        for (x, s) in d.xt.iter_mut().zip(&self.sx) {
+                            *x = s + d.delta * *x;
+                        }
+                        d.p.eval(ts * beta, t, &d.xt, &mut d.vt, &mut d.kt, modes, held);
+                        quotient(&mut d.dv, &d.vt, &self.sv, d.delta);
                     }
-                    d.p.eval(ts * beta, t, &d.xt, &mut d.vt, &mut d.kt, modes, held);
-                    quotient(&mut d.dv, &d.vt, &self.sv, d.delta);
+                    None => {}
                 }
                 d.tape.push(ts, &d.dv);
             }
@@ -258,9 +377,13 @@ impl Tangents {
         }
         // The common instant (`plain`: no change, no landing, the modes checked), on the pieces
         // of the step's end: its evaluation there is the tangent's rate and signals now.
+        let (tp, chained) = (t / p.time_scale, self.chain.is_some());
         for d in &mut self.dirs {
             if plain && d.failed.is_none() {
-                quotient(&mut d.dv, &d.ve, v, d.delta);
+                match chained {
+                    true => std::mem::swap(&mut d.dv, &mut d.ve),
+                    false => quotient(&mut d.dv, &d.ve, v, d.delta),
+                }
             } else if d.failed.is_none() {
                 // Past a change, the rates are taken a lead beyond it, on the side the run goes
                 // on to, whatever side of a kink there the direction's own state lies.
@@ -281,7 +404,7 @@ impl Tangents {
                 quotient(&mut d.dv, &d.vt, vb, d.delta);
                 d.lead = 0.0;
             }
-            d.tape.at(t / p.time_scale, &d.dv);
+            d.tape.at(tp, &d.dv);
         }
     }
 
@@ -372,7 +495,8 @@ impl Tangents {
 
 impl Dir {
     /// The tangent through the run's step (its stages `k`), into `s1`, and its rate `ds1` (its
-    /// signals `ve`) where `last` says.
+    /// program's signals `ve`) where `last` says: its program evaluated at each stage moved
+    /// along it, differenced with the run's.
     #[allow(clippy::too_many_arguments)]
     fn step(&mut self, t: f64, h: f64, x0: &[f64], k: &[Vec<f64>], last: &Last, modes: &Modes, held: &[f64]) {
         let dl = self.delta;
@@ -395,6 +519,38 @@ impl Dir {
         self.p.eval(last.t1 - last.back, t, &self.xt, &mut self.ve, &mut self.kt, modes, held);
         quotient(&mut self.ds1, &self.kt, last.fe, dl);
     }
+}
+
+/// The run's step the tangents follow: from (t, x0) over `h` to `t1`, its stages `k` and the signals
+/// of its inner ones `vk`, to `x1` with rates `f1` and signals `v1`, every mode held as
+/// `modes`; `event`: it ends on a located change, its last stage and end then taken `back`
+/// (machine time) before it.
+struct Step<'a> {
+    t: f64,
+    h: f64,
+    t1: f64,
+    back: f64,
+    x0: &'a [f64],
+    k: &'a [Vec<f64>],
+    vk: &'a [Vec<f64>],
+    x1: &'a [f64],
+    f1: &'a [f64],
+    v1: &'a [f64],
+    modes: &'a Modes,
+    held: &'a [f64],
+    event: bool,
+}
+
+/// Where a step's last stage and end are differenced: `back` (machine time) before the
+/// located change the step ends on at `t1` (nought for any other step), the run's states and
+/// rates there (the last stage's, the end's).
+struct Last<'a> {
+    back: f64,
+    t1: f64,
+    x4: &'a [f64],
+    f4: &'a [f64],
+    xe: &'a [f64],
+    fe: &'a [f64],
 }
 
 /// The run just past a located change at machine time `t` (state `x`, rates `f` under the
@@ -439,18 +595,6 @@ impl Ahead<'_> {
         let dg = (margin(&d.p, trigger, &d.xt, &d.vt, self.before, self.after)? - g1) / d.delta;
         Some(-dg / ((g1 - g0) / eta))
     }
-}
-
-/// Where a step's last stage and end are differenced: `back` (machine time) before the
-/// located change the step ends on at `t1` (nought for any other step), the run's states and
-/// rates there (the last stage's, the end's).
-struct Last<'a> {
-    back: f64,
-    t1: f64,
-    x4: &'a [f64],
-    f4: &'a [f64],
-    xe: &'a [f64],
-    fe: &'a [f64],
 }
 
 /// `out = (a − b) / δ`, element by element.

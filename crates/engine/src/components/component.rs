@@ -133,6 +133,20 @@ pub trait Component: Debug + Send + Sync + Object {
     /// code calls back for when the block is not [`Component::inline`].
     fn value(&self, at: &At) -> f64;
 
+    /// The output's partial derivative in each input of [`Component::inputs`] in turn, into
+    /// `d` (in the signal, the term's gain within), every mode held as `at` holds it: what a
+    /// run's sensitivities chain (`linear.rs`). `false`: the block gives none, and they
+    /// are taken by differences of its value.
+    fn partials(&self, _at: &At, _d: &mut [f64]) -> bool {
+        false
+    }
+
+    /// Whether [`Component::partials`] are the same at every point (a linear block's), so a
+    /// run takes them once.
+    fn linear(&self) -> bool {
+        false
+    }
+
     /// Whether native code computes the block itself (with [`Component::layout`] and
     /// [`Component::emit`]); otherwise it calls back for [`Component::value`]. Decided here
     /// alone.
@@ -158,9 +172,11 @@ pub trait Object {
     fn as_any_mut(&mut self) -> &mut dyn Any;
     /// The kind's type, for the shape native code is compiled for.
     fn kind_id(&self) -> TypeId;
+    /// Whether `other` is the same block with the same numbers.
+    fn same(&self, other: &dyn Component) -> bool;
 }
 
-impl<T: Component + Clone + 'static> Object for T {
+impl<T: Component + Clone + PartialEq + 'static> Object for T {
     fn clone_box(&self) -> Box<dyn Component> {
         Box::new(self.clone())
     }
@@ -172,6 +188,9 @@ impl<T: Component + Clone + 'static> Object for T {
     }
     fn kind_id(&self) -> TypeId {
         TypeId::of::<T>()
+    }
+    fn same(&self, other: &dyn Component) -> bool {
+        other.as_any().downcast_ref::<T>().is_some_and(|o| o == self)
     }
 }
 
@@ -219,7 +238,7 @@ pub trait Guard: Debug + Send + Sync + GuardObject {
 /// A guard whose switch is its block's output (a comparator, relay, gate or flip-flop): the
 /// inputs it decides from, and whether it remembers (its output then does not follow its
 /// inputs at the same instant, so a loop through it is not algebraic).
-pub trait Decides: Guard + Clone + 'static {
+pub trait Decides: Guard + Clone + PartialEq + 'static {
     const REMEMBERS: bool;
     fn inputs(&self) -> Vec<Term>;
     fn inputs_mut(&mut self) -> Vec<&mut Term>;
@@ -260,6 +279,14 @@ impl<G: Decides> Component for Switched<G> {
     }
     fn value(&self, at: &At) -> f64 {
         at.sw[self.slot as usize]
+    }
+    /// Nought: the switch holds between located instants.
+    fn partials(&self, _: &At, d: &mut [f64]) -> bool {
+        d.fill(0.0);
+        true
+    }
+    fn linear(&self) -> bool {
+        true
     }
     fn inline(&self) -> bool {
         true

@@ -94,6 +94,12 @@ impl Component for DeadZone {
             0.0
         }
     }
+    /// The gain beyond the band, nought within it (a band set by signals: by differences).
+    fn partials(&self, at: &At, d: &mut [f64]) -> bool {
+        let u = self.input.read(at.v);
+        d[0] = if self.bias.is_none() && u.abs() > self.width { self.input.gain } else { 0.0 };
+        self.bias.is_none()
+    }
 }
 
 fn build(ctx: &mut Ctx) -> Option<Box<dyn Component>> {

@@ -77,6 +77,43 @@ impl Function {
         }
     }
 
+    /// dy/du at `u`, the side of a kink `apply` takes there (where the slope is infinite,
+    /// √ at nought, `None`).
+    pub fn slope(&self, u: f64) -> Option<f64> {
+        let root = |u: f64| (u != 0.0).then(|| 0.5 / u.abs().sqrt());
+        Some(match self {
+            Function::Abs => {
+                if u < 0.0 {
+                    -1.0
+                } else {
+                    1.0
+                }
+            }
+            Function::Sign => 0.0,
+            Function::SqrtAbs => u.signum() * root(u)?,
+            Function::SignedSqrt => root(u)?,
+            Function::XAbsX => 2.0 * u.abs(),
+            Function::Square => 2.0 * u,
+            Function::Table(p) => {
+                let n = p.partition_point(|&(xi, _)| xi <= u);
+                if n == 0 || n == p.len() {
+                    0.0
+                } else {
+                    (p[n].1 - p[n - 1].1) / (p[n].0 - p[n - 1].0)
+                }
+            }
+            Function::Log { decades } => {
+                if u > 0.0 && 1.0 + u.log10() / decades > -1.0 {
+                    1.0 / (u * std::f64::consts::LN_10 * decades)
+                } else {
+                    0.0
+                }
+            }
+            Function::Exp { decades } => decades * std::f64::consts::LN_10 * self.apply(u),
+            Function::Tanh { gain } => gain * (1.0 - (gain * u).tanh().powi(2)),
+        })
+    }
+
     /// The input range within which the module computes its function, when it has one.
     pub fn range(&self) -> Option<(f64, f64)> {
         match self {
@@ -111,6 +148,15 @@ impl Component for FunctionGenerator {
     }
     fn value(&self, at: &At) -> f64 {
         self.function.apply(self.input.read(at.v))
+    }
+    fn partials(&self, at: &At, d: &mut [f64]) -> bool {
+        match self.function.slope(self.input.read(at.v)) {
+            Some(k) => {
+                d[0] = self.input.gain * k;
+                true
+            }
+            None => false,
+        }
     }
     /// Native code computes the closed forms; tables, log, exp and tanh are called back for.
     fn inline(&self) -> bool {

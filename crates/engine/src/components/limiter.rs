@@ -31,6 +31,11 @@ impl Component for Limiter {
     fn value(&self, at: &At) -> f64 {
         self.input.read(at.v).clamp(self.lo, self.hi)
     }
+    /// The gain within the limits, nought beyond them.
+    fn partials(&self, at: &At, d: &mut [f64]) -> bool {
+        d[0] = if (self.lo..=self.hi).contains(&self.input.read(at.v)) { self.input.gain } else { 0.0 };
+        true
+    }
     fn inline(&self) -> bool {
         true
     }

@@ -25,6 +25,11 @@ impl Component for Multiplier {
     fn value(&self, at: &At) -> f64 {
         self.a.read(at.v) * self.b.read(at.v)
     }
+    fn partials(&self, at: &At, d: &mut [f64]) -> bool {
+        d[0] = self.a.gain * self.b.read(at.v);
+        d[1] = self.b.gain * self.a.read(at.v);
+        true
+    }
     fn inline(&self) -> bool {
         true
     }

@@ -48,6 +48,13 @@ impl Component for Potentiometer {
     fn value(&self, at: &At) -> f64 {
         self.setting * self.input.read(at.v)
     }
+    fn partials(&self, _: &At, d: &mut [f64]) -> bool {
+        d[0] = self.setting * self.input.gain;
+        true
+    }
+    fn linear(&self) -> bool {
+        true
+    }
     fn inline(&self) -> bool {
         true
     }

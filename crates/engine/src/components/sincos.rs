@@ -54,6 +54,13 @@ impl Component for SinCos {
             a.sin()
         }
     }
+    /// The angle's derivative times cos (sin) or −sin (cos).
+    fn partials(&self, at: &At, d: &mut [f64]) -> bool {
+        let k = self.full_scale_deg.to_radians();
+        let a = (self.input.read(at.v) * self.full_scale_deg).to_radians();
+        d[0] = self.input.gain * k * if self.cosine { -a.sin() } else { a.cos() };
+        true
+    }
     fn inline(&self) -> bool {
         true
     }

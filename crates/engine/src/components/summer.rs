@@ -68,6 +68,17 @@ impl Component for Summer {
             None => y,
         }
     }
+    /// −scale·gᵢ, nought while the feedback limiter holds the output.
+    fn partials(&self, at: &At, d: &mut [f64]) -> bool {
+        let held = self.limits.is_some_and(|(lo, hi)| !(lo..=hi).contains(&(-self.scale * sum(&self.inputs, at.v))));
+        for (d, t) in d.iter_mut().zip(&self.inputs) {
+            *d = if held { 0.0 } else { -self.scale * t.gain };
+        }
+        true
+    }
+    fn linear(&self) -> bool {
+        self.limits.is_none()
+    }
     fn inline(&self) -> bool {
         true
     }

@@ -62,6 +62,17 @@ impl Component for Switch {
             self.negative.map_or(0.0, |n| n.read(v))
         }
     }
+    /// The gain of the input the control selects (the control's own: nought, as it switches
+    /// where the run locates it).
+    fn partials(&self, at: &At, d: &mut [f64]) -> bool {
+        let on = self.control.read(at.v) > 0.0;
+        d[0] = 0.0;
+        d[1] = if on { self.positive.gain } else { 0.0 };
+        if let Some(n) = self.negative {
+            d[2] = if on { 0.0 } else { n.gain };
+        }
+        true
+    }
 }
 
 fn build(ctx: &mut Ctx) -> Option<Box<dyn Component>> {
