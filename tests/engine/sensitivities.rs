@@ -273,3 +273,32 @@ fn every_blocks_partials_are_its_values_slope() {
         }
     }
 }
+
+/// The chain as native code (each block's partials by a difference of its own code, the run
+/// back in registers) and interpreted (the blocks' own partials) take the same derivative:
+/// Figure 4's twelve first pots through its switches and stops.
+#[test]
+fn the_chain_natively_and_interpreted_is_the_same_derivative() {
+    let cfg = RunConfig { t_end: 12.4, dt: 1e-3, sample: 0.01, ..RunConfig::default() };
+    let names: Vec<String> = (1..=12).map(|k| format!("pot{k}")).collect();
+    let names: Vec<&str> = names.iter().map(String::as_str).collect();
+    let runs = [false, true].map(|interpret| {
+        let patch = Patch::load(&root().join("patches/fig4-baseline.yaml")).unwrap();
+        let mut m = Machine::build(&patch, &BuildOptions { interpret, ..BuildOptions::default() }).unwrap();
+        m.set("speed_ratio", InputValue::Number(0.8)).unwrap();
+        m.run_sensitive_by(&cfg, &names, Way::Chained).unwrap()
+    });
+    let mut moved = 0;
+    for (native, interpreted) in runs[0].sensitivities.iter().zip(&runs[1].sensitivities) {
+        let (got, want) = (native.recording.as_ref().unwrap(), &interpreted.recording.as_ref().unwrap().traces);
+        if want.iter().flatten().all(|d| *d == 0.0) {
+            // A pot on a path this order never takes (its switch stays off): nought both ways.
+            assert!(got.traces.iter().flatten().all(|d| *d == 0.0), "∂/∂{}", native.name);
+            continue;
+        }
+        let gap = relative_gap(got, want);
+        assert!(gap < 1e-6, "∂/∂{}: natively {gap:e} of its largest value from the interpreter's", native.name);
+        moved += 1;
+    }
+    assert!(moved >= 8, "{moved} of the pots move the pens");
+}

@@ -1,7 +1,7 @@
 //! What a Jacobian costs: the Figure 4 patch for 10 s of a 35° order (RK4, dt = 0.5 ms,
 //! recorded every 10 ms) with its sensitivities to four pots stepped alongside the run
 //! (`Machine::run_sensitive`), against the five runs that forward differences take (the run
-//! and one per pot), and against the run alone; then with 6, 10 and 20 pots' (a Jacobian of
+//! and one per pot), and against the run alone; then with 2, 3, 6, 10 and 20 pots' (a Jacobian of
 //! the size a diagnosis of many parameters takes), each stage's derivative chained through the
 //! blocks and by differences of each direction's program (`Way`), against the run alone.
 
@@ -44,7 +44,7 @@ fn bench(c: &mut Criterion) {
     });
     g.finish();
     // Both ways a stage's derivative is taken, around where the cheaper changes, and at twenty.
-    for n in [6, 10, 20] {
+    for n in [2, 3, 6, 10, 20] {
         let mut g = c.benchmark_group(format!("fig4_jacobian_{n}_pots"));
         g.sample_size(10);
         g.bench_function("run_alone", |b| b.iter(|| black_box(m.run(black_box(&cfg)).expect("runs"))));

@@ -1,5 +1,5 @@
 //! The program's derivative at one point, for many directions at once: what a run's
-//! sensitivities evaluate at every stage of every step (`tangent.rs`).
+//! sensitivities evaluate at every stage of every step (`tangent/`).
 //!
 //! With every mode held, each block's output moves with its inputs and, along a direction p,
 //! with p itself where p sets the block's numbers; each integrator's rate likewise:
@@ -26,6 +26,7 @@
 //! and a Jacobian of many columns costs about one pass through the blocks a point.
 
 use crate::components::{At, Component, Integrator};
+use crate::jit::{ChainCall, ChainCode, ChainPlan};
 use crate::program::{Modes, Program};
 use std::ops::Range;
 
@@ -55,6 +56,19 @@ struct Seed {
     delta: f64,
 }
 
+/// The chain run back to the signals some outputs read, through them alone: each signal
+/// (every op's, the last first, then the states'), with where its readers end in `readers`,
+/// each the place of its partial in `coef` and the reader's signal (a fixed partial of
+/// nought left out); and the ops whose partials it takes (those not fixed).
+#[derive(Default)]
+struct Chain {
+    back: Vec<(u32, u32)>,
+    readers: Vec<(u32, u32)>,
+    ops: Vec<usize>,
+    /// Those of `ops` that native code does not compute (`Component::inline`).
+    called: Vec<usize>,
+}
+
 /// The chained derivative of one program along several directions.
 pub(crate) struct Linear {
     /// The states' signals, and the pens' (the signals a sample records).
@@ -64,11 +78,8 @@ pub(crate) struct Linear {
     /// Each op's inputs' signals, as `coef` lays them out.
     src: Vec<u32>,
     coef: Vec<f64>,
-    /// The chain run back: each signal (every op's, the last first, then the states'), with
-    /// where its readers end in `readers`, each the place of its partial in `coef` and the
-    /// reader's signal (a fixed partial of nought left out).
-    back: Vec<(u32, u32)>,
-    readers: Vec<(u32, u32)>,
+    /// The chain run back from the rates, and from the rates and the pens.
+    chains: [Chain; 2],
     /// Each direction's changed ops, and its changed integrators (as set at p + δ, and δ),
     /// with their b and c at the point.
     seeds: Vec<Vec<Seed>>,
@@ -85,6 +96,10 @@ pub(crate) struct Linear {
     blocks_now: usize,
     /// The signals, a block's input moved in turn (its differences).
     scratch: Vec<f64>,
+    /// The chains as native code, where the program runs as native code and it could be made.
+    native: Option<ChainCode>,
+    /// Which states are held still at the point (on a stop, in IC or HOLD).
+    still: Vec<bool>,
 }
 
 impl Linear {
@@ -109,8 +124,7 @@ impl Linear {
             direct[(n + e) / 4][*s as usize][(n + e) % 4] += 1.0;
         }
         let mut lin = Linear {
-            back: Vec::new(),
-            readers: Vec::new(),
+            chains: Default::default(),
             states: p.states.iter().map(|(s, _)| *s).collect(),
             pens,
             coef: vec![0.0; src.len()],
@@ -125,6 +139,8 @@ impl Linear {
             blocks,
             blocks_now: 0,
             scratch: vec![0.0; p.signals],
+            native: None,
+            still: Vec::new(),
         };
         for (i, (_, op)) in p.ops.iter().enumerate() {
             let r = lin.rows[i];
@@ -134,22 +150,70 @@ impl Linear {
         }
         lin.chain(p);
         let why = dirs.iter().map(|&(q, delta)| lin.seed(p, q, delta).err()).collect();
+        if p.is_native() {
+            lin.native = lin.compiled(p);
+        }
         (lin, why)
     }
 
-    /// The chain run back, from the fixed partials laid out.
+    /// The chains run back, from the fixed partials laid out: from the rates, and from the
+    /// rates and the pens.
     fn chain(&mut self, p: &Program) {
-        let mut readers: Vec<Vec<(u32, u32)>> = vec![Vec::new(); p.signals];
-        for ((dst, _), r) in p.ops.iter().zip(&self.rows) {
-            for j in (r.start..r.start + r.len).filter(|&j| !r.fixed || self.coef[j] != 0.0) {
-                readers[self.src[j] as usize].push((j as u32, *dst));
+        let n = self.states.len();
+        for (c, pens) in [(0, false), (1, true)] {
+            // Which signals the outputs read, through partials that may not be nought.
+            let mut reach = vec![false; p.signals];
+            for (b, block) in self.direct.iter().enumerate() {
+                for (i, d) in block.iter().enumerate() {
+                    reach[i] |= d.iter().enumerate().any(|(l, g)| *g != 0.0 && (pens || 4 * b + l < n));
+                }
+            }
+            let live = |r: &Row, j: usize| !r.fixed || self.coef[j] != 0.0;
+            for ((dst, _), r) in p.ops.iter().zip(&self.rows).rev() {
+                if reach[*dst as usize] {
+                    for j in (r.start..r.start + r.len).filter(|&j| live(r, j)) {
+                        reach[self.src[j] as usize] = true;
+                    }
+                }
+            }
+            let mut readers: Vec<Vec<(u32, u32)>> = vec![Vec::new(); p.signals];
+            let chain = &mut self.chains[c];
+            for (i, ((dst, _), r)) in
+                p.ops.iter().zip(&self.rows).enumerate().filter(|(_, ((d, _), _))| reach[*d as usize])
+            {
+                for j in (r.start..r.start + r.len).filter(|&j| live(r, j)) {
+                    readers[self.src[j] as usize].push((j as u32, *dst));
+                }
+                if !r.fixed {
+                    chain.ops.push(i);
+                    if !p.ops[i].1.inline() {
+                        chain.called.push(i);
+                    }
+                }
+            }
+            let order = p.ops.iter().rev().map(|(s, _)| *s).chain(self.states.iter().copied());
+            for s in order.filter(|s| reach[*s as usize]) {
+                chain.readers.extend(&readers[s as usize]);
+                chain.back.push((s, chain.readers.len() as u32));
             }
         }
-        let order = p.ops.iter().rev().map(|(s, _)| *s).chain(self.states.iter().copied());
-        for s in order {
-            self.readers.extend(&readers[s as usize]);
-            self.back.push((s, self.readers.len() as u32));
+    }
+
+    /// The chains as native code, or none where the code cannot be made (the interpreter then
+    /// chains: the same derivative). What is read of the adjoints: the states' and the blocks
+    /// the directions change.
+    fn compiled(&self, p: &Program) -> Option<ChainCode> {
+        let rows: Vec<_> = self.rows.iter().map(|r| (r.start, r.len)).collect();
+        let mut read = vec![false; p.signals];
+        for &s in self.states.iter().chain(self.seeds.iter().flatten().map(|s| &s.signal)) {
+            read[s as usize] = true;
         }
+        let n = self.states.len().div_ceil(4);
+        let plans = [(0, n), (1, self.blocks)].map(|(c, blocks)| {
+            let c = &self.chains[c];
+            ChainPlan { ops: &c.ops, back: &c.back, readers: &c.readers, direct: &self.direct[..blocks] }
+        });
+        ChainCode::new(p, (&rows, &self.src), &plans, &read).ok()
     }
 
     /// The blocks `q` changes from `p`, as the next direction's.
@@ -193,57 +257,82 @@ impl Linear {
     /// `v` there under `modes`; back from the pens too where `pens`.
     pub fn at(&mut self, p: &Program, (tp, pp): (f64, f64), v: &[f64], modes: &Modes, held: &[f64], pens: bool) {
         let at = At { tp, pp, v, sw: &modes.switches, held };
-        self.partials(p, &at);
+        let chain = usize::from(pens);
+        match &self.native {
+            Some(code) => {
+                code.partials(p, chain, ChainCall { tp, pp, v, modes, held, coef: &mut self.coef });
+                self.partials(p, &at, chain, false);
+            }
+            None => self.partials(p, &at, chain, true),
+        }
         let n = self.states.len();
-        let still = |k: usize| modes.stops[k] != 0 || p.states[k].1.paused(&modes.switches);
+        let mut still = std::mem::take(&mut self.still);
+        still.clear();
+        still.extend((0..n).map(|k| modes.stops[k] != 0 || p.states[k].1.paused(&modes.switches)));
+        self.seeds_at(p, &at, &still);
+        // Backwards from every rate (and pen) to every signal, four outputs at a time.
+        let w = if pens { self.blocks } else { n.div_ceil(4) };
+        for b in 0..w {
+            let on = std::array::from_fn(|l| match 4 * b + l {
+                k if k < n => f64::from(u8::from(!still[k])),
+                _ => 1.0,
+            });
+            match &self.native {
+                Some(code) => code.back(p, (chain, b), &self.coef, on, &mut self.adj[b]),
+                None => self.run_back(chain, b, on),
+            }
+        }
+        self.blocks_now = w;
+        self.still = still;
+    }
+
+    /// Each direction's b and c at `at` (`still`: which states are held still).
+    fn seeds_at(&mut self, p: &Program, at: &At, still: &[bool]) {
+        let v = at.v;
         for (seeds, b) in self.seeds.iter().zip(&mut self.b) {
             for (s, b) in seeds.iter().zip(b) {
                 *b = match &s.how {
                     How::Gains(g) => g.iter().map(|&(j, d)| d * v[j as usize]).sum(),
-                    How::Value(block) => (block.value(&at) - v[s.signal as usize]) / s.delta,
+                    How::Value(block) => (block.value(at) - v[s.signal as usize]) / s.delta,
                 };
             }
         }
         for (rates, c) in self.rates.iter().zip(&mut self.c) {
             for (&(k, ref q, delta), c) in rates.iter().zip(c) {
-                *c = if still(k) { 0.0 } else { (q.raw_rate(v) - p.states[k].1.raw_rate(v)) / delta };
+                *c = if still[k] { 0.0 } else { (q.raw_rate(v) - p.states[k].1.raw_rate(v)) / delta };
             }
         }
-        // Backwards from every rate (and pen) to every signal, four outputs at a time: each
-        // signal's from its readers', which come after it (a reader that does not follow its
-        // input at once has no partial).
-        let w = if pens { self.blocks } else { n.div_ceil(4) };
-        for b in 0..w {
-            let mut on = [0.0; 4];
-            for (l, on) in on.iter_mut().enumerate() {
-                let k = 4 * b + l;
-                *on = if k < n { f64::from(u8::from(!still(k))) } else { 1.0 };
-            }
-            let (adj, direct) = (&mut self.adj[b], &self.direct[b]);
-            let mut from = 0;
-            for &(i, end) in &self.back {
-                let (i, d) = (i as usize, direct[i as usize]);
-                let mut a = [d[0] * on[0], d[1] * on[1], d[2] * on[2], d[3] * on[3]];
-                for &(j, r) in &self.readers[from..end as usize] {
-                    let (c, x) = (self.coef[j as usize], adj[r as usize]);
-                    for l in 0..4 {
-                        a[l] += c * x[l];
-                    }
-                }
-                from = end as usize;
-                adj[i] = a;
-            }
-        }
-        self.blocks_now = w;
     }
 
-    /// Every op's partials at `at` that are not fixed.
-    fn partials(&mut self, p: &Program, at: &At) {
+    /// Chain `chain` run back for block `b` of the outputs (`on`: which of its four are on):
+    /// each signal's adjoints from its readers', which come before it, and its direct gains (a
+    /// reader that does not follow its input at once has no partial).
+    fn run_back(&mut self, chain: usize, b: usize, on: [f64; 4]) {
+        let (adj, direct, chain) = (&mut self.adj[b], &self.direct[b], &self.chains[chain]);
+        let mut from = 0;
+        for &(i, end) in &chain.back {
+            let (i, d) = (i as usize, direct[i as usize]);
+            let mut a = [d[0] * on[0], d[1] * on[1], d[2] * on[2], d[3] * on[3]];
+            for &(j, r) in &chain.readers[from..end as usize] {
+                let (c, x) = (self.coef[j as usize], adj[r as usize]);
+                for l in 0..4 {
+                    a[l] += c * x[l];
+                }
+            }
+            from = end as usize;
+            adj[i] = a;
+        }
+    }
+
+    /// The partials at `at` that chain `chain` takes and are not fixed (`inline`: those of
+    /// blocks native code computes too).
+    fn partials(&mut self, p: &Program, at: &At, chain: usize, inline: bool) {
         let mut copied = false;
-        for (i, (dst, op)) in p.ops.iter().enumerate() {
-            let r = self.rows[i];
+        let c = &self.chains[chain];
+        for &i in if inline { &c.ops } else { &c.called } {
+            let (r, (dst, op)) = (self.rows[i], &p.ops[i]);
             let (srcs, coef) = (&self.src[r.start..r.start + r.len], &mut self.coef[r.start..r.start + r.len]);
-            if !r.fixed && !op.partials(at, coef) {
+            if !op.partials(at, coef) {
                 if !copied {
                     self.scratch.copy_from_slice(at.v);
                     copied = true;

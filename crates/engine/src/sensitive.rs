@@ -1,5 +1,5 @@
 //! A run with its sensitivities: besides the recording, ∂pen/∂p at every recorded sample for
-//! each named run input, parameter or pot dial p, stepped alongside the run (`tangent.rs`)
+//! each named run input, parameter or pot dial p, stepped alongside the run (`tangent/`)
 //! rather than by running again at p ± δ.
 //!
 //! ```

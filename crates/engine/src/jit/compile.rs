@@ -159,7 +159,7 @@ pub(crate) fn rest_code(p: &Program, layout: &Layout) -> Result<Code, String> {
 
 /// A module for the host, with the four functions native code calls imported: `sin`, `cos`,
 /// the call back for an op, `sincos`.
-fn module() -> Result<(JITModule, [FuncId; 4]), String> {
+pub(super) fn module() -> Result<(JITModule, [FuncId; 4]), String> {
     let mut flags = settings::builder();
     flags.set("opt_level", "speed").map_err(|e| format!("the code generator refused a setting: {e}"))?;
     // The verifier checks Cranelift's own invariants on every function it makes: worth it in
@@ -291,7 +291,7 @@ fn end(e: &mut Emitter, p: &Program, frame: Value, xs: &[Value], tp: Value, all:
     e.b.ins().bor(differs, ok2)
 }
 
-fn failed(e: cranelift_module::ModuleError) -> String {
+pub(super) fn failed(e: cranelift_module::ModuleError) -> String {
     format!("the code generator failed: {e}")
 }
 

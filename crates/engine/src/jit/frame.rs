@@ -25,4 +25,9 @@ pub struct Frame {
     pub beta: f64,
     pub x1: *mut f64,
     pub f1: *mut f64,
+    /// A run's chained sensitivities (`chain.rs`): the blocks' partials, and for one block of
+    /// four outputs which of them are on, and their adjoints (four a signal).
+    pub coef: *mut f64,
+    pub on: *const f64,
+    pub adj: *mut f64,
 }

@@ -15,6 +15,7 @@
 //! program's laid-out array (`layout.rs`), so a live setting reuses the code.
 
 mod body;
+mod chain;
 mod compile;
 mod decide;
 pub mod emitter;
@@ -22,6 +23,7 @@ mod frame;
 mod layout;
 pub mod walk;
 
+pub(crate) use chain::{ChainCall, ChainCode, ChainPlan};
 use frame::Frame;
 
 use crate::program::{Modes, NativeCode, Program, StepEnd};
@@ -47,6 +49,9 @@ impl Frame {
             beta: p.time_scale,
             x1: std::ptr::null_mut(),
             f1: std::ptr::null_mut(),
+            coef: std::ptr::null_mut(),
+            on: std::ptr::null(),
+            adj: std::ptr::null_mut(),
         }
     }
 }

@@ -41,6 +41,11 @@ use crate::program::{Modes, Program};
 use crate::recorder::Recording;
 use crate::solver::hermite;
 use crate::tape::Tape;
+use stages::Step;
+pub use stages::{Way, CHAINED_FROM};
+
+mod jump;
+mod stages;
 
 /// The tangent along one direction.
 struct Dir {
@@ -105,24 +110,6 @@ pub(crate) struct Tangents {
 
 /// The relative step of the difference quotients: √ε.
 const REL: f64 = 1.4901161193847656e-8;
-
-/// How each stage's derivative is taken: by each direction's program evaluated there
-/// (`Differenced`, about one evaluation a direction), or chained through the blocks'
-/// partials once for every direction (`Chained`, about ten evaluations' worth of
-/// interpreted work a point, then a few products a direction); `Cheaper`: whichever costs
-/// less for so many directions ([`CHAINED_FROM`]). The same derivative either way, to the
-/// difference quotients' ~1e-8.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Way {
-    Cheaper,
-    Chained,
-    Differenced,
-}
-
-/// From how many directions the chain costs less than the differences, measured on the
-/// Figure 4 patch (`benches/sensitivities.rs`): where the program runs as native code (its
-/// evaluations cheap), and where it is interpreted.
-pub const CHAINED_FROM: [usize; 2] = [10, 3];
 
 impl Tangents {
     /// The tangents of `wrt` (each a name `Machine::set` takes and its value now) for a run of
@@ -238,80 +225,6 @@ impl Tangents {
         }
     }
 
-    /// Each direction's tangent through the run's step `st`, its stages' rates and its end's
-    /// chained through the blocks at the run's own stages.
-    fn chained(&mut self, p: &Program, st: &Step) {
-        let Some(lin) = self.chain.as_mut() else { return };
-        let Step { t, h, t1, back, x0, k, vk, .. } = *st;
-        let (n, pp) = (x0.len(), p.piece_time(t));
-        for (i, c) in [0.5, 0.5, 1.0].into_iter().enumerate() {
-            // The run's own stage, and its signals there (the last moved back from a change).
-            let at = if i == 2 { t + h - back } else { t + c * h };
-            let v = if i == 2 && st.event {
-                for j in 0..n {
-                    self.sx[j] = (x0[j] + h * k[2][j]) - back * k[3][j];
-                }
-                p.eval(at, t, &self.sx, &mut self.sv, &mut self.sdx, st.modes, st.held);
-                &self.sv
-            } else {
-                &vk[i]
-            };
-            lin.at(p, (p.problem_time(at), pp), v, st.modes, st.held, false);
-            for (l, d) in self.dirs.iter_mut().enumerate() {
-                let prev = if i == 0 { &d.ds } else { &d.dk[i - 1] };
-                for ((x, s), r) in d.xt.iter_mut().zip(&d.s).zip(prev) {
-                    *x = s + c * h * r;
-                }
-                lin.rates(l, &d.xt, &mut d.dk[i]);
-            }
-        }
-        for d in &mut self.dirs {
-            let [dk2, dk3, dk4] = &d.dk;
-            for j in 0..n {
-                d.s1[j] = d.s[j] + h / 6.0 * (d.ds[j] + 2.0 * (dk2[j] + dk3[j]) + dk4[j]);
-            }
-        }
-        let ve = if st.event {
-            for j in 0..n {
-                self.sx[j] = st.x1[j] - back * st.f1[j];
-            }
-            p.eval(t1 - back, t, &self.sx, &mut self.sv, &mut self.sdx, st.modes, st.held);
-            &self.sv
-        } else {
-            st.v1
-        };
-        // The pens at the end, where a sample may fall on it.
-        let due = self.dirs.first().is_some_and(|d| d.tape.due_at(t1 / p.time_scale));
-        lin.at(p, (p.problem_time(t1 - back), pp), ve, st.modes, st.held, due);
-        for (l, d) in self.dirs.iter_mut().enumerate() {
-            lin.rates(l, &d.s1, &mut d.ds1);
-            if due {
-                lin.pens(l, &d.s1, &mut d.ve);
-            }
-        }
-    }
-
-    /// Each direction's tangent through the run's step `st`, its own program evaluated at the
-    /// run's stages moved along it (`Dir::step`).
-    fn differenced(&mut self, p: &Program, st: &Step) {
-        let Step { t, h, t1, back, x0, k, x1, f1, modes, held, .. } = *st;
-        for j in 0..x0.len() {
-            self.x4[j] = (x0[j] + h * k[2][j]) - back * k[3][j];
-            self.sx[j] = x1[j] - back * f1[j];
-        }
-        if st.event {
-            p.rates(t + h - back, t, &self.x4, &mut self.sv, &mut self.f4, modes, held);
-            p.rates(t1 - back, t, &self.sx, &mut self.sv, &mut self.sdx, modes, held);
-        } else {
-            self.f4.copy_from_slice(&k[3]);
-            self.sdx.copy_from_slice(f1);
-        }
-        let last = Last { back, t1, x4: &self.x4, f4: &self.f4, xe: &self.sx, fe: &self.sdx };
-        for d in self.dirs.iter_mut().filter(|d| d.failed.is_none()) {
-            d.step(t, h, x0, k, &last, modes, held);
-        }
-    }
-
     /// The samples strictly inside the step from `t` to `t1` (machine time; the state and rate
     /// at either end `x0`, `f0` and `x1`, `f1`): the run's state and signals from its
     /// interpolant, once for every direction, each direction's from its tangent's.
@@ -408,192 +321,9 @@ impl Tangents {
         }
     }
 
-    /// The saltation at a located mode change at machine time `t` (from the modes `before` to
-    /// `after`, whose rates at `x` are `f_after`).
-    #[allow(clippy::too_many_arguments)]
-    fn jump(&mut self, p: &Program, t: f64, before: &Modes, x: &[f64], f_after: &[f64], after: &Modes, held: &[f64]) {
-        // The event functions just past the instant, the modes still held. Past it, not
-        // before: an event function may be flat on the side it comes from (a dead band's
-        // output, nought until the band is left).
-        let eta0 = self.eta0;
-        let ahead = Ahead { p, t, piece: self.piece, x, f: &self.f_end, before, after, held };
-        ahead.at(eta0, &mut self.sx, &mut self.sv, &mut self.sdx);
-        let Some((trigger, g0, g1)) = self.trigger(p, x, before, after) else {
-            let why = format!("at t = {:.6} s {}", t / p.time_scale, self.unmeasured(before, after));
-            for d in &mut self.dirs {
-                d.failed.get_or_insert_with(|| why.clone());
-            }
-            return;
-        };
-        if g0.abs() >= (g1 - g0).abs() {
-            // Not a crossing: a command's jump at a breakpoint turned it, and the breakpoint
-            // does not move with any direction (one that moves it has no derivative): dτ = 0.
-            self.dirs.iter_mut().for_each(|d| d.lead = eta0);
-            return;
-        }
-        for d in self.dirs.iter_mut().filter(|d| d.failed.is_none()) {
-            // Far enough past the instant that this direction's own crossing lies behind too.
-            let (mut eta, mut dtau) = (eta0, None);
-            for _ in 0..4 {
-                dtau = ahead.dtau(d, trigger, g0, eta, (&mut self.sx, &mut self.sv, &mut self.sdx));
-                match dtau {
-                    Some(dt) if dt.is_finite() && 4.0 * (d.delta * dt).abs() > eta => eta = 16.0 * (d.delta * dt).abs(),
-                    _ => break,
-                }
-            }
-            let dtau = dtau.filter(|dt| dt.is_finite() && 4.0 * (d.delta * dt).abs() <= eta);
-            let Some(dtau) = dtau.filter(|dt| (dt * d.delta).abs() <= self.h0) else {
-                d.failed = Some(format!(
-                    "at t = {:.6} s the switch grazes (its event function barely crosses zero): the instant does not move smoothly with it",
-                    t / p.time_scale
-                ));
-                continue;
-            };
-            for ((s, fb), fa) in d.s.iter_mut().zip(&self.f_end).zip(f_after) {
-                *s += (fb - fa) * dtau;
-            }
-            // Well past where this direction's own change lies, and never nought.
-            d.lead = (8.0 * (d.delta * dtau).abs()).max(eta0);
-        }
-    }
-
-    /// The mode change that made the event, with its event function at the instant and just
-    /// past it (`sv`): of those that changed and have one, the one that crosses zero soonest
-    /// along the flow. One that turned because another did (a comparator on a rate held at
-    /// nought while stuck) does not cross at all; one that a command's jump turned stands well
-    /// past its zero already.
-    fn trigger(&self, p: &Program, x: &[f64], before: &Modes, after: &Modes) -> Option<(Trigger, f64, f64)> {
-        let switches =
-            (0..before.switches.len()).filter(|&k| before.switches[k] != after.switches[k]).map(Trigger::Switch);
-        let stops = (0..before.stops.len()).filter(|&k| before.stops[k] != after.stops[k]).map(Trigger::Stop);
-        switches
-            .chain(stops)
-            .filter_map(|tr| {
-                let g0 = margin(p, tr, x, &self.v_end, before, after)?;
-                let g1 = margin(p, tr, &self.sx, &self.sv, before, after)?;
-                let soon = if g1 != g0 { (g0 / (g1 - g0)).abs() } else { f64::INFINITY };
-                Some((tr, g0, g1, soon))
-            })
-            .min_by(|a, b| a.3.total_cmp(&b.3))
-            .map(|(tr, g0, g1, _)| (tr, g0, g1))
-    }
-
-    /// What changed at an event none of whose changes has an event function.
-    fn unmeasured(&self, before: &Modes, after: &Modes) -> String {
-        let ids: Vec<&str> = (0..before.switches.len())
-            .filter(|&k| before.switches[k] != after.switches[k])
-            .map(|k| self.switch_ids[k].as_str())
-            .collect();
-        format!("`{}` switched, and it has no event function whose crossing the instant follows", ids.join("`, `"))
-    }
-
     /// Each direction's recording (d pen / d p at every sample) or why it has none.
     pub fn finish(self) -> Vec<Result<Recording, String>> {
         self.dirs.into_iter().map(|d| d.failed.map_or_else(|| Ok(d.tape.finish()), Err)).collect()
-    }
-}
-
-impl Dir {
-    /// The tangent through the run's step (its stages `k`), into `s1`, and its rate `ds1` (its
-    /// program's signals `ve`) where `last` says: its program evaluated at each stage moved
-    /// along it, differenced with the run's.
-    #[allow(clippy::too_many_arguments)]
-    fn step(&mut self, t: f64, h: f64, x0: &[f64], k: &[Vec<f64>], last: &Last, modes: &Modes, held: &[f64]) {
-        let dl = self.delta;
-        for (i, c) in [0.5, 0.5, 1.0].into_iter().enumerate() {
-            for j in 0..x0.len() {
-                let prev = if i == 0 { self.ds[j] } else { self.dk[i - 1][j] };
-                // The run's own stage state, as its step forms it, then moved along the tangent.
-                let base = if i == 2 { last.x4[j] } else { x0[j] + c * h * k[i][j] };
-                self.xt[j] = base + dl * (self.s[j] + c * h * prev);
-            }
-            let (at, base) = if i == 2 { (t + h - last.back, last.f4) } else { (t + c * h, &k[i + 1][..]) };
-            self.p.rates(at, t, &self.xt, &mut self.vt, &mut self.kt, modes, held);
-            quotient(&mut self.dk[i], &self.kt, base, dl);
-        }
-        let [dk2, dk3, dk4] = &self.dk;
-        for j in 0..x0.len() {
-            self.s1[j] = self.s[j] + h / 6.0 * (self.ds[j] + 2.0 * (dk2[j] + dk3[j]) + dk4[j]);
-            self.xt[j] = last.xe[j] + dl * self.s1[j];
-        }
-        self.p.eval(last.t1 - last.back, t, &self.xt, &mut self.ve, &mut self.kt, modes, held);
-        quotient(&mut self.ds1, &self.kt, last.fe, dl);
-    }
-}
-
-/// The run's step the tangents follow: from (t, x0) over `h` to `t1`, its stages `k` and the signals
-/// of its inner ones `vk`, to `x1` with rates `f1` and signals `v1`, every mode held as
-/// `modes`; `event`: it ends on a located change, its last stage and end then taken `back`
-/// (machine time) before it.
-struct Step<'a> {
-    t: f64,
-    h: f64,
-    t1: f64,
-    back: f64,
-    x0: &'a [f64],
-    k: &'a [Vec<f64>],
-    vk: &'a [Vec<f64>],
-    x1: &'a [f64],
-    f1: &'a [f64],
-    v1: &'a [f64],
-    modes: &'a Modes,
-    held: &'a [f64],
-    event: bool,
-}
-
-/// Where a step's last stage and end are differenced: `back` (machine time) before the
-/// located change the step ends on at `t1` (nought for any other step), the run's states and
-/// rates there (the last stage's, the end's).
-struct Last<'a> {
-    back: f64,
-    t1: f64,
-    x4: &'a [f64],
-    f4: &'a [f64],
-    xe: &'a [f64],
-    fe: &'a [f64],
-}
-
-/// The run just past a located change at machine time `t` (state `x`, rates `f` under the
-/// modes `before`, held a little beyond it), where its event function is read.
-struct Ahead<'a> {
-    p: &'a Program,
-    t: f64,
-    piece: f64,
-    x: &'a [f64],
-    f: &'a [f64],
-    before: &'a Modes,
-    after: &'a Modes,
-    held: &'a [f64],
-}
-
-impl Ahead<'_> {
-    /// The run's state `eta` past the instant into `x`, its signals into `v`.
-    fn at(&self, eta: f64, x: &mut [f64], v: &mut [f64], dx: &mut [f64]) {
-        for (b, (x0, f)) in x.iter_mut().zip(self.x.iter().zip(self.f)) {
-            *b = x0 + eta * f;
-        }
-        self.p.eval(self.t + eta, self.piece, x, v, dx, self.before, self.held);
-    }
-
-    /// How direction `d` moves the instant: dτ = −(∂g along it)/ġ, both read `eta` past the
-    /// instant (`g0`: the event function at it); `None` where the event function is not read.
-    fn dtau(
-        &self,
-        d: &mut Dir,
-        trigger: Trigger,
-        g0: f64,
-        eta: f64,
-        scratch: (&mut [f64], &mut [f64], &mut [f64]),
-    ) -> Option<f64> {
-        let (x, v, dx) = scratch;
-        self.at(eta, x, v, dx);
-        let g1 = margin(self.p, trigger, x, v, self.before, self.after)?;
-        for ((xt, x), s) in d.xt.iter_mut().zip(x.iter()).zip(&d.s) {
-            *xt = x + d.delta * s;
-        }
-        d.p.eval(self.t + eta, self.piece, &d.xt, &mut d.vt, &mut d.kt, self.before, self.held);
-        let dg = (margin(&d.p, trigger, &d.xt, &d.vt, self.before, self.after)? - g1) / d.delta;
-        Some(-dg / ((g1 - g0) / eta))
     }
 }
 
@@ -602,24 +332,6 @@ impl Ahead<'_> {
 fn quotient(out: &mut [f64], a: &[f64], b: &[f64], delta: f64) {
     for ((o, a), b) in out.iter_mut().zip(a).zip(b) {
         *o = (a - b) / delta;
-    }
-}
-
-/// The event function of a mode change at state `x`, signals `v` (before the change): a
-/// switch's guard's, an integrator's distance to the stop it reaches, or its push off the stop
-/// it leaves.
-fn margin(p: &Program, trigger: Trigger, x: &[f64], v: &[f64], before: &Modes, after: &Modes) -> Option<f64> {
-    match trigger {
-        Trigger::Switch(k) => p.guards[k].1.margin(v, before.switches[k]),
-        Trigger::Stop(k) => {
-            let integ = &p.states[k].1;
-            let (lo, hi) = integ.limits?;
-            Some(match (before.stops[k], after.stops[k]) {
-                (0, s) if s > 0 => x[k] - hi,
-                (0, _) => x[k] - lo,
-                _ => integ.raw_rate(v),
-            })
-        }
     }
 }
 

@@ -1,0 +1,266 @@
+//! Native code for a run's chained sensitivities (`linear.rs`), compiled for one run: each
+//! block's partials at a point by a difference of its own inline code (its input moved by
+//! √ε of itself, as the interpreter's differences move it), and the chain run back from the
+//! outputs to every signal, four of them at a time, every adjoint in a register. The same
+//! derivative as the interpreter's chain, to the differences' ~1e-8; a block that is not
+//! inline is left to the interpreter (the caller).
+
+use super::compile::{failed, module};
+use super::emitter::Emitter;
+use super::frame::Frame;
+use super::{layout, EvalFn};
+use crate::program::{Modes, Program};
+use cranelift_codegen::ir::types::{F64, F64X2};
+use cranelift_codegen::ir::{AbiParam, InstBuilder, MemFlagsData, UserFuncName, Value};
+use cranelift_frontend::{FunctionBuilder, FunctionBuilderContext};
+use cranelift_jit::JITModule;
+use cranelift_module::{FuncId, Linkage, Module};
+use std::mem::offset_of;
+
+/// The relative step of a block's difference: √ε.
+const REL: f64 = 1.4901161193847656e-8;
+
+/// What one chain is compiled from: the ops whose partials it takes (those not fixed), each
+/// signal it runs back through with where its readers end, the readers (the place of the
+/// partial in the partials, the reader's signal), and for each block of four outputs it runs
+/// back from, the direct gains (four a signal: constants of this run's code).
+pub(crate) struct ChainPlan<'a> {
+    pub ops: &'a [usize],
+    pub back: &'a [(u32, u32)],
+    pub readers: &'a [(u32, u32)],
+    pub direct: &'a [Vec<[f64; 4]>],
+}
+
+/// Each chain's functions (the partials, the run back from each block of outputs), the
+/// numbers they read.
+pub(crate) struct ChainCode {
+    partials: Vec<EvalFn>,
+    back: Vec<Vec<EvalFn>>,
+    consts: Vec<f64>,
+    module: Option<JITModule>,
+}
+
+// SAFETY: as for `Code`: nothing is mutated after the code is made, and each call reads only
+// what its frame points to.
+unsafe impl Send for ChainCode {}
+// SAFETY: as for `Send`.
+unsafe impl Sync for ChainCode {}
+
+impl Drop for ChainCode {
+    fn drop(&mut self) {
+        if let Some(m) = self.module.take() {
+            // SAFETY: the code is dropped with the chain that calls it.
+            unsafe { m.free_memory() };
+        }
+    }
+}
+
+/// Where one point's partials are read and written: its problem time and pieces, the run's
+/// signals, modes and held values there, and the partials (laid out as `rows` gives each op's).
+pub(crate) struct ChainCall<'a> {
+    pub tp: f64,
+    pub pp: f64,
+    pub v: &'a [f64],
+    pub modes: &'a Modes,
+    pub held: &'a [f64],
+    pub coef: &'a mut [f64],
+}
+
+impl ChainCode {
+    /// Compiles `p`'s chains (`rows`: each op's place and count in the partials, `src` their
+    /// signals; `read`: the signals whose adjoints are read after it); why not when the host
+    /// makes no code.
+    pub fn new(
+        p: &Program,
+        (rows, src): (&[(usize, usize)], &[u32]),
+        plans: &[ChainPlan],
+        read: &[bool],
+    ) -> Result<ChainCode, String> {
+        let l = layout::numbers(p);
+        let starts = op_starts(p);
+        let fused = crate::components::sincos::pairs(&p.ops);
+        let (mut module, imports) = module()?;
+        let source = (p, &l.numbers[..], &fused[..]);
+        let (mut partial_ids, mut back_ids) = (Vec::new(), Vec::new());
+        for (c, plan) in plans.iter().enumerate() {
+            let body = |e: &mut Emitter, frame: Value| partials(e, frame, p, (rows, src, &starts), plan.ops);
+            partial_ids.push(define(&mut module, imports, &format!("pb_partials_{c}"), source, body)?);
+            let mut ids = Vec::new();
+            for (b, direct) in plan.direct.iter().enumerate() {
+                let body = |e: &mut Emitter, frame: Value| back(e, frame, (p.signals, read), plan, direct);
+                ids.push(define(&mut module, imports, &format!("pb_back_{c}_{b}"), source, body)?);
+            }
+            back_ids.push(ids);
+        }
+        module.finalize_definitions().map_err(failed)?;
+        // SAFETY: each function was defined above with the signature transmuted to, under the
+        // host's default calling convention, which is `extern "C"`'s.
+        let f = |id: &FuncId| unsafe { std::mem::transmute::<*const u8, EvalFn>(module.get_finalized_function(*id)) };
+        let partials = partial_ids.iter().map(f).collect();
+        let back = back_ids.iter().map(|ids| ids.iter().map(f).collect()).collect();
+        Ok(ChainCode { partials, back, consts: l.numbers, module: Some(module) })
+    }
+
+    /// Chain `c`'s partials of its inline ops at the point `at` into `at.coef`.
+    pub fn partials(&self, p: &Program, c: usize, at: ChainCall) {
+        let mut frame = Frame::new(p, &self.consts);
+        (frame.tp, frame.pp) = (at.tp, at.pp);
+        frame.v = at.v.as_ptr().cast_mut();
+        frame.switches = at.modes.switches.as_ptr();
+        frame.stops = at.modes.stops.as_ptr();
+        frame.held = at.held.as_ptr();
+        frame.coef = at.coef.as_mut_ptr();
+        assert!(at.v.len() == p.signals && at.held.len() == p.held_len, "buffers sized for another program");
+        // SAFETY: the frame points to buffers sized for the program the code was made for.
+        unsafe { (self.partials[c])(&frame) };
+    }
+
+    /// Chain `c` run back from block `b` of the outputs: `on`, which of its four are on;
+    /// `adj`, the adjoints, four a signal (those read after it).
+    pub fn back(&self, p: &Program, (c, b): (usize, usize), coef: &[f64], on: [f64; 4], adj: &mut [[f64; 4]]) {
+        assert!(adj.len() == p.signals, "buffers sized for another program");
+        let mut frame = Frame::new(p, &self.consts);
+        frame.coef = coef.as_ptr().cast_mut();
+        frame.on = on.as_ptr();
+        frame.adj = adj.as_mut_ptr().cast();
+        // SAFETY: as for `partials`; `coef` is laid out as the code was made for.
+        unsafe { (self.back[c][b])(&frame) };
+    }
+}
+
+/// Where each op's numbers begin among the laid-out ones (`layout::numbers` walks them so).
+fn op_starts(p: &Program) -> Vec<i32> {
+    let mut w = super::walk::Walk::new();
+    p.ops
+        .iter()
+        .map(|(_, op)| {
+            let at = w.out.len() as i32;
+            if op.inline() {
+                op.layout(&mut w);
+            }
+            at
+        })
+        .collect()
+}
+
+/// Function `name`, its body written by `body`, defined in `module`.
+fn define(
+    module: &mut JITModule,
+    imports: [FuncId; 4],
+    name: &str,
+    (p, numbers, fused): (&Program, &[f64], &[Option<usize>]),
+    body: impl FnOnce(&mut Emitter, Value),
+) -> Result<FuncId, String> {
+    let ptr = module.target_config().pointer_type();
+    let mut ctx = module.make_context();
+    ctx.func.signature.params.push(AbiParam::new(ptr));
+    let mut fbc = FunctionBuilderContext::new();
+    {
+        let mut b = FunctionBuilder::new(&mut ctx.func, &mut fbc);
+        let entry = b.create_block();
+        b.append_block_params_for_function_params(entry);
+        b.switch_to_block(entry);
+        b.seal_block(entry);
+        let frame = b.block_params(entry)[0];
+        let refs = imports.map(|id| module.declare_func_in_func(id, b.func));
+        let mut e = Emitter::new(&mut b, frame, ptr, p.signals, refs, numbers, fused.to_vec());
+        body(&mut e, frame);
+        e.b.ins().return_(&[]);
+        b.finalize(module.target_config());
+    }
+    let id = module.declare_function(name, Linkage::Local, &ctx.func.signature).map_err(failed)?;
+    ctx.func.name = UserFuncName::user(0, id.as_u32());
+    module.define_function(id, &mut ctx).map_err(failed)?;
+    module.clear_context(&mut ctx);
+    Ok(id)
+}
+
+/// The partials of the inline ops of `ops`: each input signal moved in turn by √ε of itself
+/// (an input read twice carries its whole derivative at its first place), the op's code
+/// emitted again on it, differenced with its value.
+fn partials(
+    e: &mut Emitter,
+    frame: Value,
+    p: &Program,
+    (rows, src, starts): (&[(usize, usize)], &[u32], &[i32]),
+    ops: &[usize],
+) {
+    let mf = MemFlagsData::trusted();
+    let coef = e.b.ins().load(e.ptr, mf, frame, offset_of!(Frame, coef) as i32);
+    let (rel, one, zero) = (e.f64(REL), e.f64(1.0), e.f64(0.0));
+    for &i in ops.iter().filter(|&&i| p.ops[i].1.inline()) {
+        let ((dst, op), (start, len)) = (&p.ops[i], rows[i]);
+        let v = e.v;
+        let y0 = e.at(v, *dst);
+        let srcs = &src[start..start + len];
+        for (j, &s) in srcs.iter().enumerate() {
+            let d = if srcs[..j].contains(&s) {
+                zero
+            } else {
+                let u = e.signal(s);
+                let a = e.b.ins().fabs(u);
+                let m = e.b.ins().fmax(a, one);
+                let h = e.b.ins().fmul(rel, m);
+                let moved = e.b.ins().fadd(u, h);
+                e.sig[s as usize] = Some(moved);
+                e.next = starts[i];
+                e.pending.iter_mut().for_each(|y| *y = None);
+                let y1 = op.emit(e, i);
+                e.sig[s as usize] = None;
+                let dy = e.b.ins().fsub(y1, y0);
+                e.b.ins().fdiv(dy, h)
+            };
+            e.b.ins().store(mf, d, coef, 8 * (start + j) as i32);
+        }
+    }
+}
+
+/// The chain run back for one block of four outputs (their direct gains `direct`): each
+/// signal's adjoints, two outputs to a vector, from its direct gains (those on) and its
+/// readers', which come before it in `plan.back`; stored where `read`.
+fn back(e: &mut Emitter, frame: Value, (signals, read): (usize, &[bool]), plan: &ChainPlan, direct: &[[f64; 4]]) {
+    let mf = MemFlagsData::trusted();
+    let field = |e: &mut Emitter, off: usize| e.b.ins().load(e.ptr, mf, frame, off as i32);
+    let (coef, on, adj) =
+        (field(e, offset_of!(Frame, coef)), field(e, offset_of!(Frame, on)), field(e, offset_of!(Frame, adj)));
+    let on = [0, 16].map(|at| e.b.ins().load(F64X2, mf, on, at));
+    let mut a: Vec<Option<[Value; 2]>> = vec![None; signals];
+    let mut from = 0;
+    for &(i, end) in plan.back {
+        let d = direct[i as usize];
+        let mut x: [Option<Value>; 2] = [0, 1].map(|h| {
+            (d[2 * h] != 0.0 || d[2 * h + 1] != 0.0).then(|| {
+                let lo = e.b.ins().f64const(d[2 * h]);
+                let hi = e.b.ins().f64const(d[2 * h + 1]);
+                let v = e.b.ins().scalar_to_vector(F64X2, lo);
+                let v = e.b.ins().insertlane(v, hi, 1);
+                e.b.ins().fmul(v, on[h])
+            })
+        });
+        for &(j, r) in &plan.readers[from..end as usize] {
+            let c = e.b.ins().load(F64, mf, coef, 8 * j as i32);
+            let c = e.b.ins().splat(F64X2, c);
+            let ar = a[r as usize].expect("a reader comes before what it reads");
+            for h in 0..2 {
+                let t = e.b.ins().fmul(c, ar[h]);
+                x[h] = Some(match x[h] {
+                    Some(x) => e.b.ins().fadd(x, t),
+                    None => t,
+                });
+            }
+        }
+        from = end as usize;
+        let x = x.map(|x| {
+            x.unwrap_or_else(|| {
+                let zero = e.b.ins().f64const(0.0);
+                e.b.ins().splat(F64X2, zero)
+            })
+        });
+        if read[i as usize] {
+            for (h, x) in x.iter().enumerate() {
+                e.b.ins().store(mf, *x, adj, 32 * i as i32 + 16 * h as i32);
+            }
+        }
+        a[i as usize] = Some(x);
+    }
+}
