@@ -98,6 +98,15 @@ impl Component for SinCos {
     }
 }
 
+/// The partial of a sine (cosine) generator paired with its cosine (sine) by [`pairs`], as a
+/// factor of its partner's output: d sin a/du = g·k·cos a, d cos a/du = −g·k·sin a (k the
+/// radians of a unit of input). `None` for any other block.
+pub(crate) fn by_partner(op: &dyn Component) -> Option<f64> {
+    let b = op.as_any().downcast_ref::<SinCos>()?;
+    let k = b.input.gain * b.full_scale_deg.to_radians();
+    Some(if b.cosine { -k } else { k })
+}
+
 /// Sine and cosine generators of the same argument (the same input, gain and full scale)
 /// computed by one `sincos` call: for each op, the op it is paired with. Which ops pair is part
 /// of the shape native code is compiled for, since it depends on numbers.

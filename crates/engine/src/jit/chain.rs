@@ -191,6 +191,13 @@ fn partials(
     for &i in ops.iter().filter(|&&i| p.ops[i].1.inline()) {
         let ((dst, op), (start, len)) = (&p.ops[i], rows[i]);
         let v = e.v;
+        // A sine or cosine paired with its partner has its slope in the partner's output.
+        if let (Some(j), Some(k)) = (e.fused[i], crate::components::sincos::by_partner(&**op)) {
+            let (partner, k) = (e.at(v, p.ops[j].0), e.f64(k));
+            let d = e.b.ins().fmul(k, partner);
+            e.b.ins().store(mf, d, coef, 8 * start as i32);
+            continue;
+        }
         let y0 = e.at(v, *dst);
         let srcs = &src[start..start + len];
         for (j, &s) in srcs.iter().enumerate() {

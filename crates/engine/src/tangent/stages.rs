@@ -8,7 +8,7 @@ use crate::program::{Modes, Program};
 
 /// How each stage's derivative is taken: by each direction's program evaluated there
 /// (`Differenced`, about one evaluation a direction), or chained through the blocks'
-/// partials once for every direction (`Chained`: on Figure 4 about six evaluations' worth a
+/// partials once for every direction (`Chained`: on Figure 4 about five evaluations' worth a
 /// point as native code, more interpreted, then a few products a direction); `Cheaper`:
 /// whichever costs less for so many directions ([`CHAINED_FROM`]). The same derivative
 /// either way, to the difference quotients' ~1e-8.
