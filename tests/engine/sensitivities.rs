@@ -302,3 +302,21 @@ fn the_chain_natively_and_interpreted_is_the_same_derivative() {
     }
     assert!(moved >= 8, "{moved} of the pots move the pens");
 }
+
+/// A block native code calls back for (a table) keeps its partials in the interpreter's hands
+/// while the rest of the chain runs natively: ẋ = −(f(x) + k), f a table of slope 0.75 below
+/// nought, so x falls from 0 towards −k/0.75, against central differences, both ways.
+#[test]
+fn a_called_back_block_is_chained_by_its_own_partials() {
+    let m = inline(
+        "inputs: {k: {default: 0.5}}\ncomponents:\n  one: {kind: constant, value: 1}\n  p: {kind: pot, input: one, expression: k}\n  f: {kind: function, function: table, points: [[-2, -1.5], [0, 0], [0.5, 0.4], [2, 1]], input: x}\n  x: {kind: integrator, inputs: [f, p]}\npens: [{id: x, signal: x}, {id: f, signal: f}]\n",
+    );
+    assert!(m.program().is_native() && !m.program().called_back().is_empty());
+    let cfg = RunConfig { t_end: 5.0, dt: 1e-2, sample: 0.05, ..RunConfig::default() };
+    let want = central(&m, &cfg, "k", 1e-6);
+    for way in WAYS {
+        let r = m.run_sensitive_by(&cfg, &["k"], way).unwrap();
+        let gap = relative_gap(r.sensitivities[0].recording.as_ref().unwrap(), &want);
+        assert!(gap < 1e-6, "{way:?}: {gap:e} of its largest value from central differences");
+    }
+}
