@@ -1,9 +1,10 @@
 //! Native code for a run's chained sensitivities (`linear.rs`), compiled for one run: each
 //! block's partials at a point by a difference of its own inline code (its input moved by
-//! √ε of itself, as the interpreter's differences move it), and the chain run back from the
-//! outputs to every signal, four of them at a time, every adjoint in a register. The same
-//! derivative as the interpreter's chain, to the differences' ~1e-8; a block that is not
-//! inline is left to the interpreter (the caller).
+//! √ε of itself, as the interpreter's differences move it; a paired sine's and cosine's from
+//! each other's output), and the chain run back from the outputs to every signal, four
+//! outputs at a time two to a vector, every adjoint in a register and stored only where it is
+//! read. The same derivative as the interpreter's chain, to the differences' ~1e-8; a block
+//! that is not inline is left to the interpreter (the caller).
 
 use super::compile::{failed, module};
 use super::emitter::Emitter;
@@ -37,6 +38,8 @@ pub(crate) struct ChainCode {
     partials: Vec<EvalFn>,
     back: Vec<Vec<EvalFn>>,
     consts: Vec<f64>,
+    /// How many partials the code reads and writes.
+    coefs: usize,
     module: Option<JITModule>,
 }
 
@@ -98,7 +101,7 @@ impl ChainCode {
         let f = |id: &FuncId| unsafe { std::mem::transmute::<*const u8, EvalFn>(module.get_finalized_function(*id)) };
         let partials = partial_ids.iter().map(f).collect();
         let back = back_ids.iter().map(|ids| ids.iter().map(f).collect()).collect();
-        Ok(ChainCode { partials, back, consts: l.numbers, module: Some(module) })
+        Ok(ChainCode { partials, back, consts: l.numbers, coefs: src.len(), module: Some(module) })
     }
 
     /// Chain `c`'s partials of its inline ops at the point `at` into `at.coef`.
@@ -110,7 +113,14 @@ impl ChainCode {
         frame.stops = at.modes.stops.as_ptr();
         frame.held = at.held.as_ptr();
         frame.coef = at.coef.as_mut_ptr();
-        assert!(at.v.len() == p.signals && at.held.len() == p.held_len, "buffers sized for another program");
+        assert!(
+            at.v.len() == p.signals
+                && at.held.len() == p.held_len
+                && at.modes.switches.len() == p.guards.len()
+                && at.modes.stops.len() == p.states.len()
+                && at.coef.len() == self.coefs,
+            "buffers sized for another program"
+        );
         // SAFETY: the frame points to buffers sized for the program the code was made for.
         unsafe { (self.partials[c])(&frame) };
     }
@@ -118,7 +128,7 @@ impl ChainCode {
     /// Chain `c` run back from block `b` of the outputs: `on`, which of its four are on;
     /// `adj`, the adjoints, four a signal (those read after it).
     pub fn back(&self, p: &Program, (c, b): (usize, usize), coef: &[f64], on: [f64; 4], adj: &mut [[f64; 4]]) {
-        assert!(adj.len() == p.signals, "buffers sized for another program");
+        assert!(adj.len() == p.signals && coef.len() == self.coefs, "buffers sized for another program");
         let mut frame = Frame::new(p, &self.consts);
         frame.coef = coef.as_ptr().cast_mut();
         frame.on = on.as_ptr();
