@@ -6,16 +6,14 @@
 //! read. The same derivative as the interpreter's chain, to the differences' ~1e-8; a block
 //! that is not inline is left to the interpreter (the caller).
 
-use super::compile::{failed, module};
+use super::compile::{failed, function, module};
 use super::emitter::Emitter;
 use super::frame::Frame;
 use super::{layout, EvalFn};
 use crate::program::{Modes, Program};
 use cranelift_codegen::ir::types::{F64, F64X2};
-use cranelift_codegen::ir::{AbiParam, InstBuilder, MemFlagsData, UserFuncName, Value};
-use cranelift_frontend::{FunctionBuilder, FunctionBuilderContext};
-use cranelift_jit::JITModule;
-use cranelift_module::{FuncId, Linkage, Module};
+use cranelift_codegen::ir::{InstBuilder, MemFlagsData, Value};
+use cranelift_module::FuncId;
 use std::mem::offset_of;
 
 /// The relative step of a block's difference: √ε.
@@ -40,22 +38,8 @@ pub(crate) struct ChainCode {
     consts: Vec<f64>,
     /// How many partials the code reads and writes.
     coefs: usize,
-    module: Option<JITModule>,
-}
-
-// SAFETY: as for `Code`: nothing is mutated after the code is made, and each call reads only
-// what its frame points to.
-unsafe impl Send for ChainCode {}
-// SAFETY: as for `Send`.
-unsafe impl Sync for ChainCode {}
-
-impl Drop for ChainCode {
-    fn drop(&mut self) {
-        if let Some(m) = self.module.take() {
-            // SAFETY: the code is dropped with the chain that calls it.
-            unsafe { m.free_memory() };
-        }
-    }
+    /// Held for its drop, which frees the code.
+    _memory: super::Memory,
 }
 
 /// Where one point's partials are read and written: its problem time and pieces, the run's
@@ -80,18 +64,18 @@ impl ChainCode {
         read: &[bool],
     ) -> Result<ChainCode, String> {
         let l = layout::numbers(p);
-        let starts = op_starts(p);
+        let starts: Vec<i32> = l.op_at.iter().map(|&at| at as i32).collect();
         let fused = crate::components::sincos::pairs(&p.ops);
         let (mut module, imports) = module()?;
-        let source = (p, &l.numbers[..], &fused[..]);
+        let source = (p.signals, &l.numbers[..], &fused[..]);
         let (mut partial_ids, mut back_ids) = (Vec::new(), Vec::new());
         for (c, plan) in plans.iter().enumerate() {
             let body = |e: &mut Emitter, frame: Value| partials(e, frame, p, (rows, src, &starts), plan.ops);
-            partial_ids.push(define(&mut module, imports, &format!("pb_partials_{c}"), source, body)?);
+            partial_ids.push(function(&mut module, imports, (&format!("pb_partials_{c}"), false), source, body)?.0);
             let mut ids = Vec::new();
             for (b, direct) in plan.direct.iter().enumerate() {
                 let body = |e: &mut Emitter, frame: Value| back(e, frame, (p.signals, read), plan, direct);
-                ids.push(define(&mut module, imports, &format!("pb_back_{c}_{b}"), source, body)?);
+                ids.push(function(&mut module, imports, (&format!("pb_back_{c}_{b}"), false), source, body)?.0);
             }
             back_ids.push(ids);
         }
@@ -101,7 +85,7 @@ impl ChainCode {
         let f = |id: &FuncId| unsafe { std::mem::transmute::<*const u8, EvalFn>(module.get_finalized_function(*id)) };
         let partials = partial_ids.iter().map(f).collect();
         let back = back_ids.iter().map(|ids| ids.iter().map(f).collect()).collect();
-        Ok(ChainCode { partials, back, consts: l.numbers, coefs: src.len(), module: Some(module) })
+        Ok(ChainCode { partials, back, consts: l.numbers, coefs: src.len(), _memory: super::Memory(Some(module)) })
     }
 
     /// Chain `c`'s partials of its inline ops at the point `at` into `at.coef`.
@@ -136,53 +120,6 @@ impl ChainCode {
         // SAFETY: as for `partials`; `coef` is laid out as the code was made for.
         unsafe { (self.back[c][b])(&frame) };
     }
-}
-
-/// Where each op's numbers begin among the laid-out ones (`layout::numbers` walks them so).
-fn op_starts(p: &Program) -> Vec<i32> {
-    let mut w = super::walk::Walk::new();
-    p.ops
-        .iter()
-        .map(|(_, op)| {
-            let at = w.out.len() as i32;
-            if op.inline() {
-                op.layout(&mut w);
-            }
-            at
-        })
-        .collect()
-}
-
-/// Function `name`, its body written by `body`, defined in `module`.
-fn define(
-    module: &mut JITModule,
-    imports: [FuncId; 4],
-    name: &str,
-    (p, numbers, fused): (&Program, &[f64], &[Option<usize>]),
-    body: impl FnOnce(&mut Emitter, Value),
-) -> Result<FuncId, String> {
-    let ptr = module.target_config().pointer_type();
-    let mut ctx = module.make_context();
-    ctx.func.signature.params.push(AbiParam::new(ptr));
-    let mut fbc = FunctionBuilderContext::new();
-    {
-        let mut b = FunctionBuilder::new(&mut ctx.func, &mut fbc);
-        let entry = b.create_block();
-        b.append_block_params_for_function_params(entry);
-        b.switch_to_block(entry);
-        b.seal_block(entry);
-        let frame = b.block_params(entry)[0];
-        let refs = imports.map(|id| module.declare_func_in_func(id, b.func));
-        let mut e = Emitter::new(&mut b, frame, ptr, p.signals, refs, numbers, fused.to_vec());
-        body(&mut e, frame);
-        e.b.ins().return_(&[]);
-        b.finalize(module.target_config());
-    }
-    let id = module.declare_function(name, Linkage::Local, &ctx.func.signature).map_err(failed)?;
-    ctx.func.name = UserFuncName::user(0, id.as_u32());
-    module.define_function(id, &mut ctx).map_err(failed)?;
-    module.clear_context(&mut ctx);
-    Ok(id)
 }
 
 /// The partials of the inline ops of `ops`: each input signal moved in turn by √ε of itself
@@ -230,6 +167,7 @@ fn partials(
             e.b.ins().store(mf, d, coef, 8 * (start + j) as i32);
         }
     }
+    e.b.ins().return_(&[]);
 }
 
 /// The chain run back for one block of four outputs (their direct gains `direct`): each
@@ -280,4 +218,5 @@ fn back(e: &mut Emitter, frame: Value, (signals, read): (usize, &[bool]), plan: 
         }
         a[i as usize] = Some(x);
     }
+    e.b.ins().return_(&[]);
 }

@@ -72,50 +72,70 @@ impl<'a> Source<'a> {
         (name, what): (&str, Entry),
     ) -> Result<FuncId, String> {
         let (p, l) = (self.p, self.layout);
-        let ptr = module.target_config().pointer_type();
-        let mut ctx = module.make_context();
-        ctx.func.signature.params.push(AbiParam::new(ptr));
-        if matches!(what, Entry::Live | Entry::Within | Entry::Step) {
-            ctx.func.signature.returns.push(AbiParam::new(I32));
-        }
-        let mut fbc = FunctionBuilderContext::new();
-        {
-            let mut b = FunctionBuilder::new(&mut ctx.func, &mut fbc);
-            let entry = b.create_block();
-            b.append_block_params_for_function_params(entry);
-            b.switch_to_block(entry);
-            b.seal_block(entry);
-            let frame = b.block_params(entry)[0];
-            let refs = imports.map(|id| module.declare_func_in_func(id, b.func));
-            let mut e = Emitter::new(&mut b, frame, ptr, p.signals, refs, &l.numbers, self.fused.clone());
-            let mf = MemFlagsData::trusted();
+        let returns = matches!(what, Entry::Live | Entry::Within | Entry::Step);
+        let source = (p.signals, &l.numbers[..], &self.fused[..]);
+        let (id, (used, expected)) = function(module, imports, (name, returns), source, |e, frame| {
+            let (mf, ptr) = (MemFlagsData::trusted(), e.ptr);
             let field = |e: &mut Emitter, ty, off: usize| e.b.ins().load(ty, mf, frame, off as i32);
-            let x = field(&mut e, ptr, offset_of!(Frame, x));
-            let dx = field(&mut e, ptr, offset_of!(Frame, dx));
+            let x = field(e, ptr, offset_of!(Frame, x));
+            let dx = field(e, ptr, offset_of!(Frame, dx));
             let counts = Counts { eval: l.eval_count, ranges: l.range_at, all: l.numbers.len() };
             let stored = [&self.all[..], &self.read_back[..]];
-            let expected = body(&mut e, what, (p, &l.stops), frame, [x, dx], &counts, stored);
-            let used = e.next as usize;
-            b.finalize(module.target_config());
-            if used != expected {
-                return Err(format!(
-                    "the layout and the emitter of `{name}` disagree ({used} numbers emitted, {expected} laid out)"
-                ));
-            }
+            let expected = body(e, what, (p, &l.stops), frame, [x, dx], &counts, stored);
+            (e.next as usize, expected)
+        })?;
+        if used != expected {
+            return Err(format!(
+                "the layout and the emitter of `{name}` disagree ({used} numbers emitted, {expected} laid out)"
+            ));
         }
-        let id = module.declare_function(name, Linkage::Local, &ctx.func.signature).map_err(failed)?;
-        ctx.func.name = UserFuncName::user(0, id.as_u32());
-        let dump = std::env::var("PATCHBOARD_JIT_DUMP").ok().filter(|d| d == name);
-        ctx.set_disasm(dump.is_some());
-        module.define_function(id, &mut ctx).map_err(failed)?;
-        if dump.is_some() {
-            if let Some(c) = ctx.compiled_code() {
-                eprintln!("{}", c.vcode.as_deref().unwrap_or(""));
-            }
-        }
-        module.clear_context(&mut ctx);
         Ok(id)
     }
+}
+
+/// Function `name` of one argument, the frame (returning an `i32` where `returns`), defined in
+/// `module`: `body` writes it, returns included, with an emitter on `numbers` for a program of
+/// `signals` signals (`fused`: its paired sine and cosine generators), and what it gives back
+/// comes back with the function. `PATCHBOARD_JIT_DUMP=name` prints its machine code.
+pub(super) fn function<R>(
+    module: &mut JITModule,
+    imports: [FuncId; 4],
+    (name, returns): (&str, bool),
+    (signals, numbers, fused): (usize, &[f64], &[Option<usize>]),
+    body: impl FnOnce(&mut Emitter, Value) -> R,
+) -> Result<(FuncId, R), String> {
+    let ptr = module.target_config().pointer_type();
+    let mut ctx = module.make_context();
+    ctx.func.signature.params.push(AbiParam::new(ptr));
+    if returns {
+        ctx.func.signature.returns.push(AbiParam::new(I32));
+    }
+    let mut fbc = FunctionBuilderContext::new();
+    let out = {
+        let mut b = FunctionBuilder::new(&mut ctx.func, &mut fbc);
+        let entry = b.create_block();
+        b.append_block_params_for_function_params(entry);
+        b.switch_to_block(entry);
+        b.seal_block(entry);
+        let frame = b.block_params(entry)[0];
+        let refs = imports.map(|id| module.declare_func_in_func(id, b.func));
+        let mut e = Emitter::new(&mut b, frame, ptr, signals, refs, numbers, fused.to_vec());
+        let out = body(&mut e, frame);
+        b.finalize(module.target_config());
+        out
+    };
+    let id = module.declare_function(name, Linkage::Local, &ctx.func.signature).map_err(failed)?;
+    ctx.func.name = UserFuncName::user(0, id.as_u32());
+    let dump = std::env::var("PATCHBOARD_JIT_DUMP").ok().filter(|d| d == name);
+    ctx.set_disasm(dump.is_some());
+    module.define_function(id, &mut ctx).map_err(failed)?;
+    if dump.is_some() {
+        if let Some(c) = ctx.compiled_code() {
+            eprintln!("{}", c.vcode.as_deref().unwrap_or(""));
+        }
+    }
+    module.clear_context(&mut ctx);
+    Ok((id, out))
 }
 
 /// Compiles `p`'s whole step (`pb_step`), laid out as `layout`; why not when the host has no
@@ -128,7 +148,7 @@ pub(crate) fn step_code(p: &Program, layout: &Layout) -> Result<StepCode, String
     // SAFETY: the function was defined above with the signature transmuted to, under the
     // host's default calling convention, which is `extern "C"`'s.
     let step = unsafe { std::mem::transmute::<*const u8, super::LiveFn>(module.get_finalized_function(id)) };
-    Ok(StepCode { step, module: Some(module) })
+    Ok(StepCode { step, _memory: super::Memory(Some(module)) })
 }
 
 /// Compiles the rest of `p`'s code (`pb_eval`, `pb_rates`, `pb_live`, `pb_within`), as `step_code`.
@@ -151,10 +171,10 @@ pub(crate) fn rest_code(p: &Program, layout: &Layout) -> Result<Code, String> {
             within: std::mem::transmute::<*const u8, super::LiveFn>(code(3)),
             shape: layout.shape,
             consts: layout.numbers.len(),
-            module: None,
+            _memory: super::Memory(None),
         }
     };
-    Ok(Code { module: Some(module), ..code })
+    Ok(Code { _memory: super::Memory(Some(module)), ..code })
 }
 
 /// A module for the host, with the four functions native code calls imported: `sin`, `cos`,

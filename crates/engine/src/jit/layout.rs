@@ -24,13 +24,17 @@ pub(crate) struct Layout {
     pub eval_count: usize,
     pub range_at: usize,
     pub stops: Vec<(usize, usize)>,
+    /// Where each op's numbers begin (an op not inline: where the next one's do).
+    pub op_at: Vec<usize>,
     pub shape: u64,
 }
 
 pub(crate) fn numbers(p: &Program) -> Layout {
     let mut w = Walk::new();
     (p.signals, p.states.len(), p.guards.len(), p.holds.len(), p.held_len).hash(&mut w.shape);
+    let mut op_at = Vec::with_capacity(p.ops.len());
     for (dst, op) in &p.ops {
+        op_at.push(w.out.len());
         dst.hash(&mut w.shape);
         op.kind_id().hash(&mut w.shape);
         op.inline().hash(&mut w.shape);
@@ -68,5 +72,5 @@ pub(crate) fn numbers(p: &Program) -> Layout {
     for x in &w.out {
         Unit::of(*x).hash(&mut w.shape);
     }
-    Layout { shape: w.shape.finish(), numbers: w.out, eval_count, range_at, stops }
+    Layout { shape: w.shape.finish(), numbers: w.out, eval_count, range_at, stops, op_at }
 }

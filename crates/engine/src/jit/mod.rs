@@ -59,11 +59,33 @@ impl Frame {
 type EvalFn = unsafe extern "C" fn(*const Frame);
 type LiveFn = unsafe extern "C" fn(*const Frame) -> u32;
 
+/// The memory of a module whose code is made: freed when what holds it (the code made in it)
+/// is dropped.
+pub(crate) struct Memory(Option<cranelift_jit::JITModule>);
+
+// SAFETY: after `finalize_definitions` a module is never used again but to free its memory
+// when the code made in it is dropped; the code itself is immutable and reads only what each
+// call's frame points to.
+unsafe impl Send for Memory {}
+// SAFETY: as for `Send`: nothing in the module is mutated after its code is made.
+unsafe impl Sync for Memory {}
+
+impl Drop for Memory {
+    fn drop(&mut self) {
+        if let Some(m) = self.0.take() {
+            // SAFETY: the memory is dropped with the code made in it, when nothing refers to
+            // that code any more, so nothing can call into it again.
+            unsafe { m.free_memory() };
+        }
+    }
+}
+
 /// A whole step compiled for one program shape, in a module of its own: made first, as a run
 /// spends its time there.
 pub(crate) struct StepCode {
     step: LiveFn,
-    module: Option<cranelift_jit::JITModule>,
+    /// Held for its drop, which frees the code.
+    _memory: Memory,
 }
 
 /// The rest of the code compiled for one program shape: a whole evaluation, one that computes
@@ -75,37 +97,8 @@ pub(crate) struct Code {
     within: LiveFn,
     shape: u64,
     consts: usize,
-    module: Option<cranelift_jit::JITModule>,
-}
-
-// SAFETY: after `finalize_definitions` a module is never used again but to free its memory
-// when the last program holding the code is dropped; the code itself is immutable and reads
-// only what each call's frame points to.
-unsafe impl Send for Code {}
-// SAFETY: as for `Send`: nothing in `Code` is mutated after it is built.
-unsafe impl Sync for Code {}
-// SAFETY: as for `Code`.
-unsafe impl Send for StepCode {}
-// SAFETY: as for `Code`.
-unsafe impl Sync for StepCode {}
-
-impl Drop for Code {
-    fn drop(&mut self) {
-        if let Some(m) = self.module.take() {
-            // SAFETY: `Code` is dropped when no `Native` refers to it any more, so nothing can
-            // call into this memory again.
-            unsafe { m.free_memory() };
-        }
-    }
-}
-
-impl Drop for StepCode {
-    fn drop(&mut self) {
-        if let Some(m) = self.module.take() {
-            // SAFETY: as for `Code`.
-            unsafe { m.free_memory() };
-        }
-    }
+    /// Held for its drop, which frees the code.
+    _memory: Memory,
 }
 
 impl std::fmt::Debug for Code {
