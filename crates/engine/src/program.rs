@@ -74,6 +74,28 @@ pub(crate) struct StepEnd<'a> {
     pub out: &'a mut Modes,
 }
 
+/// A run of plain steps asked of native code at once (`Program::plain_run`): after the first,
+/// step j ends at grid point `grid + j` of `h0` (machine time); at most `n` steps; a step is
+/// plain when every amplifier is within, every state sane and, where `modes` count, the modes
+/// unchanged.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Plain {
+    pub grid: u64,
+    pub h0: f64,
+    pub n: u64,
+    pub modes: bool,
+}
+
+/// What a run of plain steps did: how many it took, their smallest and largest step (when it
+/// took any), and of the step after them, left in the step's end buffers but not taken, (the
+/// modes differ, every amplifier within, every state sane).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Ran {
+    pub taken: u64,
+    pub h: [f64; 2],
+    pub next: (bool, bool, bool),
+}
+
 /// The program's evaluation compiled to native code (the JIT's, `jit/`), as the program calls
 /// it: each the same as the interpreted evaluation of that name. Buffers are sized for the
 /// program (checked by the caller); times are problem time.
@@ -118,6 +140,19 @@ pub(crate) trait NativeCode: std::fmt::Debug + Send + Sync {
         modes: &Modes,
         held: &[f64],
     ) -> (bool, bool, bool);
+    /// The plain steps of `run` from (t, x) with rates `k` (the first of `h`, its end at
+    /// problem time `tp`, its pieces `pp`'s), `x` and `k` left where the last one taken ended;
+    /// the step after them as `step_end` leaves it.
+    fn plain_run(
+        &self,
+        p: &Program,
+        first: [f64; 4],
+        run: Plain,
+        at: (&mut [f64], &mut [f64]),
+        end: StepEnd,
+        modes: &Modes,
+        held: &[f64],
+    ) -> Ran;
     /// Whether every amplifier is within ±1 in `v` and every watched input within its range.
     fn within(&self, p: &Program, v: &[f64]) -> bool;
 }

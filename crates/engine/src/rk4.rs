@@ -9,7 +9,7 @@
 //! step at every switch.
 
 use crate::config::RunError;
-use crate::program::{Modes, Program};
+use crate::program::{Modes, Plain, Program};
 use crate::sim::{Landings, RunInProgress};
 use crate::solver::{hermite, Work};
 use crate::tangent::Tangents;
@@ -153,8 +153,10 @@ struct Clock {
 /// The plain steps from machine time `t`, taken one after another: each from grid point to
 /// grid point, landing on nothing, with no sample inside it and calling for no other mode
 /// (when `check_modes`), so that its instant is the common one (lamps and recorder). They are
-/// the steps of the general loop, to the bit, without its bookkeeping. Stops at the first step
-/// that is not plain, leaving it untaken (the general loop takes it); true when the run halted.
+/// the steps of the general loop, to the bit, without its bookkeeping. Natively, every plain
+/// step up to the next instant with work (a sample due, the budget's end) is one call, the
+/// state in registers throughout (`Program::plain_run`). Stops at the first step that is not
+/// plain, leaving it untaken (the general loop takes it); true when the run halted.
 fn plain_steps(
     sim: &mut RunInProgress,
     c: &Clock,
@@ -164,7 +166,7 @@ fn plain_steps(
     (x1, f1): (&mut Vec<f64>, &mut Vec<f64>),
     live: &mut Modes,
 ) -> Result<bool, RunError> {
-    let (p, beta) = (sim.p, sim.beta());
+    let p = sim.p;
     // The problem time of the step's start: the one before's end.
     let mut tp = p.problem_time(*t);
     loop {
@@ -172,18 +174,37 @@ fn plain_steps(
         while g as f64 * c.h0 <= *t + c.tol {
             g += 1;
         }
-        let t1 = g as f64 * c.h0;
-        if c.landing <= t1 + c.tol || sim.tape.due_before(beta, t1).is_some() {
+        // Until native code takes them together, one step at a time: only the first need be plain.
+        let most = if p.ready_native().is_some() { PLAIN_RUN } else { 1 };
+        let n = plain_ahead(sim, c, (*t, g), most);
+        if n == 0 {
             return Ok(false);
         }
+        let t1 = g as f64 * c.h0;
         let h = t1 - *t;
-        let tp1 = p.problem_time(t1);
-        let times = [tp1, p.piece_of(tp)];
+        let times = [p.problem_time(t1), p.piece_of(tp)];
+        let run = Plain { grid: g, h0: c.h0, n, modes: check_modes };
+        let first = [*t, h, times[0], times[1]];
         let (differs, within, sane) =
-            p.step_end(*t, h, t1, times, &sim.x, (x1, f1), &mut sim.w, &sim.modes, &sim.held, live);
+            match p.plain_run(first, run, &mut sim.x, (x1, f1), &mut sim.w, &sim.modes, &sim.held, live) {
+                // Natively, the plain steps up to the one that is not, or the n-th, in one call.
+                Some(ran) => {
+                    if ran.taken > 0 {
+                        sim.count_steps(ran.taken as usize, ran.h);
+                        g += ran.taken;
+                        (*t, *grid) = ((g - 1) as f64 * c.h0, g - 1);
+                    }
+                    let (differs, within, sane) = ran.next;
+                    (differs, Some(within), Some(sane))
+                }
+                None => p.step_end(*t, h, t1, times, &sim.x, (x1, f1), &mut sim.w, &sim.modes, &sim.held, live),
+            };
         if check_modes && differs {
             return Ok(false);
         }
+        // The step the native run left untaken (interpreted, the one step): taken here.
+        let t1 = g as f64 * c.h0;
+        let (h, tp1) = (t1 - *t, p.problem_time(t1));
         sim.count_step(t1, h)?;
         std::mem::swap(&mut sim.x, x1);
         std::mem::swap(&mut sim.w.k[0], f1);
@@ -198,6 +219,32 @@ fn plain_steps(
         }
     }
 }
+
+/// How many plain steps may follow one another from machine time `t`, the first to grid
+/// point `g`: each ends on the next grid point, none lands on anything or holds a sample inside
+/// it, and none but the last has work at its end (a sample due); at most `most`, and no more
+/// than the budget of steps leaves.
+fn plain_ahead(sim: &RunInProgress, c: &Clock, (t, g): (f64, u64), most: usize) -> u64 {
+    let (p, beta) = (sim.p, sim.beta());
+    let cap = (sim.cfg.max_steps + 1).saturating_sub(sim.steps).min(most) as u64;
+    let (mut n, mut from) = (0, t);
+    while n < cap {
+        let t1 = (g + n) as f64 * c.h0;
+        let next_grid = t1 > from + c.tol;
+        if !next_grid || c.landing <= t1 + c.tol || sim.tape.due_before(beta, t1).is_some() {
+            break;
+        }
+        n += 1;
+        if !sim.quiet(p.problem_time(t1), Some(true)) {
+            break;
+        }
+        from = t1;
+    }
+    n
+}
+
+/// The most plain steps one call of native code takes.
+const PLAIN_RUN: usize = 1 << 16;
 
 /// A step being taken: from machine time `t`, of `h`, to `t1`; `tol` the location's
 /// tolerance (machine time); `staged`: its stages kept for the tangents.

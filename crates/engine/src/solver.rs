@@ -2,7 +2,7 @@
 //! and Dormand–Prince 5(4) with its dense output. Both hold every mode through a step.
 #![allow(clippy::needless_range_loop)] // index loops read closest to the tableaux
 
-use crate::program::{Modes, Program, StepEnd};
+use crate::program::{Modes, Plain, Program, Ran, StepEnd};
 
 /// Scratch space for one run, allocated once.
 pub(crate) struct Work {
@@ -55,20 +55,7 @@ impl Program {
     ) -> (bool, Option<bool>, Option<bool>) {
         match self.ready_step() {
             Some(n) => {
-                let n_x = self.states.len();
-                assert!(
-                    x0.len() == n_x
-                        && x1.len() == n_x
-                        && f1.len() == n_x
-                        && w.k[0].len() == n_x
-                        && w.v.len() == self.signals
-                        && modes.switches.len() == self.guards.len()
-                        && modes.stops.len() == n_x
-                        && out.switches.len() == self.guards.len()
-                        && out.stops.len() == n_x
-                        && held.len() == self.held_len,
-                    "buffers sized for another program"
-                );
+                self.check_sized(x0, (x1, f1), w, modes, held, out);
                 let Work { v, k, .. } = w;
                 let end = StepEnd { x1, f1, v, out };
                 let (differs, within, sane) = n.step_end(self, t, h, tp, pp, x0, &k[0], end, modes, held);
@@ -81,6 +68,48 @@ impl Program {
                 (differs, within, None)
             }
         }
+    }
+
+    /// The plain steps of `run` natively, in one call (`NativeCode::plain_run`), from (t, x)
+    /// with `w.k[0]` the rates there and the first step's times `first` (t, h, its end's
+    /// problem time, its piece time); `x` and `w.k[0]` are left where the last taken ended, the
+    /// step after them as `step_end` leaves it. None until all the native code is made.
+    #[allow(clippy::too_many_arguments)]
+    pub(crate) fn plain_run(
+        &self,
+        first: [f64; 4],
+        run: Plain,
+        x: &mut [f64],
+        (x1, f1): (&mut [f64], &mut [f64]),
+        w: &mut Work,
+        modes: &Modes,
+        held: &[f64],
+        out: &mut Modes,
+    ) -> Option<Ran> {
+        // `pb_run` is made with the rest, after the step.
+        let n = self.ready_native()?;
+        self.check_sized(x, (x1, f1), w, modes, held, out);
+        let Work { v, k, .. } = w;
+        Some(n.plain_run(self, first, run, (x, &mut k[0]), StepEnd { x1, f1, v, out }, modes, held))
+    }
+
+    /// Panics unless every buffer of a native step is sized for the program: native code
+    /// reads and writes them unchecked.
+    fn check_sized(&self, x0: &[f64], (x1, f1): (&[f64], &[f64]), w: &Work, modes: &Modes, held: &[f64], out: &Modes) {
+        let n_x = self.states.len();
+        assert!(
+            x0.len() == n_x
+                && x1.len() == n_x
+                && f1.len() == n_x
+                && w.k[0].len() == n_x
+                && w.v.len() == self.signals
+                && modes.switches.len() == self.guards.len()
+                && modes.stops.len() == n_x
+                && out.switches.len() == self.guards.len()
+                && out.stops.len() == n_x
+                && held.len() == self.held_len,
+            "buffers sized for another program"
+        );
     }
 }
 

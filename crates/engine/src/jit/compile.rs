@@ -10,14 +10,15 @@
 //! - `pb_step`: a whole RK4 step from (t, x₀) with rates k₁, its three inner evaluations
 //!   inline, to x₁, computed as `solver::rk4_step` computes it and put back within its stops;
 //!   then, at the step's end, the whole evaluation, the lamps' check, the mode decision and
-//!   whether every state is sane at once, on the values in registers (`Program::step_end`).
+//!   whether every state is sane at once, on the values in registers (`Program::step_end`);
+//!   and, while the steps are plain, the next one from there, to the next grid point, up to
+//!   the frame's count (`Program::plain_run`): one call for the steps between two samples.
 
 use super::emitter::Emitter;
 use super::frame::Frame;
 use super::layout::Layout;
 use super::{Code, StepCode};
-use crate::program::{Program, SANE};
-use cranelift_codegen::ir::condcodes::FloatCC;
+use crate::program::Program;
 use cranelift_codegen::ir::types::{F64, I32};
 use cranelift_codegen::ir::{AbiParam, InstBuilder, MemFlagsData, UserFuncName, Value};
 use cranelift_codegen::settings::{self, Configurable};
@@ -34,6 +35,7 @@ enum Entry {
     Live,
     Within,
     Step,
+    Run,
 }
 
 /// What every function of a program is compiled from: the program, its layout, the sine and
@@ -72,7 +74,7 @@ impl<'a> Source<'a> {
         (name, what): (&str, Entry),
     ) -> Result<FuncId, String> {
         let (p, l) = (self.p, self.layout);
-        let returns = matches!(what, Entry::Live | Entry::Within | Entry::Step);
+        let returns = matches!(what, Entry::Live | Entry::Within | Entry::Step | Entry::Run);
         let source = (p.signals, &l.numbers[..], &self.fused[..]);
         let (id, (used, expected)) = function(module, imports, (name, returns), source, |e, frame| {
             let (mf, ptr) = (MemFlagsData::trusted(), e.ptr);
@@ -151,12 +153,18 @@ pub(crate) fn step_code(p: &Program, layout: &Layout) -> Result<StepCode, String
     Ok(StepCode { step, _memory: super::Memory(Some(module)) })
 }
 
-/// Compiles the rest of `p`'s code (`pb_eval`, `pb_rates`, `pb_live`, `pb_within`), as `step_code`.
+/// Compiles the rest of `p`'s code (`pb_eval`, `pb_rates`, `pb_live`, `pb_within`, `pb_run`),
+/// as `step_code`.
 pub(crate) fn rest_code(p: &Program, layout: &Layout) -> Result<Code, String> {
     let source = Source::new(p, layout)?;
     let (mut module, imports) = module()?;
-    let functions =
-        [("pb_eval", Entry::Eval), ("pb_rates", Entry::Rates), ("pb_live", Entry::Live), ("pb_within", Entry::Within)];
+    let functions = [
+        ("pb_eval", Entry::Eval),
+        ("pb_rates", Entry::Rates),
+        ("pb_live", Entry::Live),
+        ("pb_within", Entry::Within),
+        ("pb_run", Entry::Run),
+    ];
     let ids = functions.map(|f| source.define(&mut module, imports, f));
     let ids: Vec<FuncId> = ids.into_iter().collect::<Result<_, _>>()?;
     module.finalize_definitions().map_err(failed)?;
@@ -169,6 +177,7 @@ pub(crate) fn rest_code(p: &Program, layout: &Layout) -> Result<Code, String> {
             rates: std::mem::transmute::<*const u8, super::EvalFn>(code(1)),
             live: std::mem::transmute::<*const u8, super::LiveFn>(code(2)),
             within: std::mem::transmute::<*const u8, super::LiveFn>(code(3)),
+            run: std::mem::transmute::<*const u8, super::LiveFn>(code(4)),
             shape: layout.shape,
             consts: layout.numbers.len(),
             _memory: super::Memory(None),
@@ -235,7 +244,6 @@ fn body(
     c: &Counts,
     [all, read_back]: [&[bool]; 2],
 ) -> usize {
-    let ptr = e.ptr;
     match what {
         Entry::Eval | Entry::Rates => {
             let xs = e.states(p, x);
@@ -260,113 +268,17 @@ fn body(
             c.all
         }
         Entry::Step => {
-            let mf = MemFlagsData::trusted();
-            // The end's instant, before the stages write theirs.
-            let tp = e.b.ins().load(F64, mf, frame, offset_of!(Frame, tp) as i32);
-            let mut x1 = step(e, p, frame, x, dx, read_back);
-            for &(k, at) in stops {
-                let ro = mf.with_readonly().with_can_move();
-                let lo = e.b.ins().load(F64, ro, e.consts, 8 * at as i32);
-                let hi = e.b.ins().load(F64, ro, e.consts, 8 * (at + 1) as i32);
-                x1[k] = e.clamp(x1[k], lo, hi);
-            }
-            let out = e.b.ins().load(ptr, mf, frame, offset_of!(Frame, x1) as i32);
-            e.store_pairs(&x1, out);
-            let sane = sane(e, &x1);
-            let bits = end(e, p, frame, &x1, tp, all);
-            let sane = e.b.ins().ishl_imm_u(sane, 2);
-            let bits = e.b.ins().bor(bits, sane);
-            e.b.ins().return_(&[bits]);
+            super::step::one_step(e, (p, stops), frame, [x, dx], [all, read_back]);
             c.all
+        }
+        // Calls the step; reads no number itself.
+        Entry::Run => {
+            super::step::plain_run(e, p, frame, [x, dx]);
+            0
         }
     }
 }
 
-/// 1 when every state in `xs` is within ±`SANE` (which a NaN is not), else 0.
-fn sane(e: &mut Emitter, xs: &[Value]) -> Value {
-    let bound = e.b.ins().f64const(SANE);
-    let level = xs
-        .iter()
-        .map(|&x| {
-            let a = e.b.ins().fabs(x);
-            e.b.ins().fcmp(FloatCC::LessThanOrEqual, a, bound)
-        })
-        .collect();
-    e.all(level)
-}
-
-/// At a step's end (problem time `tp`), from its state `xs`: every signal stored, the rates to
-/// the frame's `f1`, the modes they call for, the lamps' check; returns (modes differ) | 2·(all
-/// within).
-fn end(e: &mut Emitter, p: &Program, frame: Value, xs: &[Value], tp: Value, all: &[bool]) -> Value {
-    let mf = MemFlagsData::trusted();
-    let f1 = e.b.ins().load(e.ptr, mf, frame, offset_of!(Frame, f1) as i32);
-    let free = e.free(p);
-    e.signals(p, xs, all, Some(tp));
-    let rates = e.rates(p, &free);
-    e.store_pairs(&rates, f1);
-    let differs = e.live(p, xs);
-    let ok = e.within(p);
-    let ok2 = e.b.ins().ishl_imm_u(ok, 1);
-    e.b.ins().bor(differs, ok2)
-}
-
 pub(super) fn failed(e: cranelift_module::ModuleError) -> String {
     format!("the code generator failed: {e}")
-}
-
-/// A whole RK4 step, as `solver::rk4_step` computes it: from x₀ (`x`) with rates k₁ (`dx`)
-/// over `h` from machine time `t`: the values of x₁.
-fn step(e: &mut Emitter, p: &Program, frame: Value, x: Value, dx: Value, store: &[bool]) -> Vec<Value> {
-    let mf = MemFlagsData::trusted();
-    let t = e.b.ins().load(F64, mf, frame, offset_of!(Frame, t) as i32);
-    let h = e.b.ins().load(F64, mf, frame, offset_of!(Frame, h) as i32);
-    let beta = e.b.ins().load(F64, mf, frame, offset_of!(Frame, beta) as i32);
-    let x0 = e.states(p, x);
-    let k1 = e.states(p, dx);
-    let free = e.free(p);
-    let half = e.b.ins().f64const(0.5);
-    let one = e.b.ins().f64const(1.0);
-    // The stage `x0 + c·h·k` at `t + c·h` (`t + h` for c = 1), its rates.
-    let stage = |e: &mut Emitter, k: &[Value], c: Option<Value>| -> Vec<Value> {
-        let ch = match c {
-            Some(c) => e.b.ins().fmul(c, h),
-            None => e.b.ins().fmul(one, h),
-        };
-        let xs: Vec<Value> = x0
-            .iter()
-            .zip(k)
-            .map(|(&x, &k)| {
-                let d = e.b.ins().fmul(ch, k);
-                e.b.ins().fadd(x, d)
-            })
-            .collect();
-        let ts = match c {
-            Some(c) => {
-                let d = e.b.ins().fmul(c, h);
-                e.b.ins().fadd(t, d)
-            }
-            None => e.b.ins().fadd(t, h),
-        };
-        let tp = e.b.ins().fdiv(ts, beta);
-        e.signals(p, &xs, store, Some(tp));
-        e.rates(p, &free)
-    };
-    let k2 = stage(e, &k1, Some(half));
-    let k3 = stage(e, &k2, Some(half));
-    let k4 = stage(e, &k3, None);
-    let six = e.b.ins().f64const(6.0);
-    let two = e.b.ins().f64const(2.0);
-    let w = e.b.ins().fdiv(h, six);
-    (0..x0.len())
-        .map(|i| {
-            // x + h/6·(k1 + 2·(k2 + k3) + k4)
-            let bc = e.b.ins().fadd(k2[i], k3[i]);
-            let bc2 = e.b.ins().fmul(two, bc);
-            let s = e.b.ins().fadd(k1[i], bc2);
-            let s = e.b.ins().fadd(s, k4[i]);
-            let d = e.b.ins().fmul(w, s);
-            e.b.ins().fadd(x0[i], d)
-        })
-        .collect()
 }

@@ -30,4 +30,17 @@ pub struct Frame {
     pub coef: *mut f64,
     pub on: *const f64,
     pub adj: *mut f64,
+    /// A run of plain steps (`pb_run` takes up to `n` of them in one call): after the first,
+    /// step j ends at grid point `grid + j` of `h0` (machine time); a step is plain when its
+    /// bits under `mask` (7 where the modes count, else 6) are 6: within, sane and, where they
+    /// count, the modes unchanged. Back from the call: the smallest and largest of the plain
+    /// steps taken.
+    pub grid: u64,
+    pub h0: f64,
+    pub n: u64,
+    pub mask: u64,
+    pub h_min: f64,
+    pub h_max: f64,
+    /// The step's code (`pb_step`), which `pb_run` calls.
+    pub step: *const u8,
 }

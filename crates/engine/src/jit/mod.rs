@@ -21,12 +21,13 @@ mod decide;
 pub mod emitter;
 mod frame;
 mod layout;
+mod step;
 pub mod walk;
 
 pub(crate) use chain::{ChainCall, ChainCode, ChainPlan};
 use frame::Frame;
 
-use crate::program::{Modes, NativeCode, Program, StepEnd};
+use crate::program::{Modes, NativeCode, Plain, Program, Ran, StepEnd};
 use std::sync::Arc;
 
 impl Frame {
@@ -52,6 +53,13 @@ impl Frame {
             coef: std::ptr::null_mut(),
             on: std::ptr::null(),
             adj: std::ptr::null_mut(),
+            grid: 0,
+            h0: 0.0,
+            n: 1,
+            mask: 7,
+            h_min: f64::INFINITY,
+            h_max: f64::NEG_INFINITY,
+            step: std::ptr::null(),
         }
     }
 }
@@ -95,6 +103,8 @@ pub(crate) struct Code {
     rates: EvalFn,
     live: LiveFn,
     within: LiveFn,
+    /// The plain steps after the frame's, each a call of the step (`Frame::step`).
+    run: LiveFn,
     shape: u64,
     consts: usize,
     /// Held for its drop, which frees the code.
@@ -166,6 +176,9 @@ impl Made {
         }
     }
 }
+
+/// The most plain steps one call takes: their count comes back in the top bits of an `i32`.
+const MAX_RUN: u64 = 1 << 24;
 
 /// How many shapes a machine keeps code for.
 const SHAPES: usize = 16;
@@ -343,6 +356,48 @@ impl NativeCode for Native {
         // f1, each a state vector of the program's size, and the signal buffer.
         let bits = unsafe { (self.step_code().step)(&frame) };
         (bits & 1 != 0, bits & 2 != 0, bits & 4 != 0)
+    }
+
+    /// The plain steps of `run` in one call of `pb_run` (`step::plain_run`), once all the code
+    /// is made: x and k are read at the start and written where the last step taken ended.
+    fn plain_run(
+        &self,
+        p: &Program,
+        [t, h, tp, pp]: [f64; 4],
+        run: Plain,
+        (x, k): (&mut [f64], &mut [f64]),
+        end: StepEnd,
+        modes: &Modes,
+        held: &[f64],
+    ) -> Ran {
+        let StepEnd { x1, f1, v, out } = end;
+        let mut frame = Frame {
+            tp,
+            pp,
+            x: x.as_mut_ptr(),
+            v: v.as_mut_ptr(),
+            dx: k.as_mut_ptr(),
+            switches: modes.switches.as_ptr(),
+            stops: modes.stops.as_ptr(),
+            held: held.as_ptr(),
+            out_switches: out.switches.as_mut_ptr(),
+            out_stops: out.stops.as_mut_ptr(),
+            t,
+            h,
+            x1: x1.as_mut_ptr(),
+            f1: f1.as_mut_ptr(),
+            grid: run.grid,
+            h0: run.h0,
+            n: run.n.clamp(1, MAX_RUN),
+            mask: if run.modes { 7 } else { 6 },
+            step: self.step_code().step as *const u8,
+            ..Frame::new(p, &self.consts)
+        };
+        // SAFETY: as for `step_end`; the run also writes x and k, state vectors of the
+        // program's size, and the frame, which it is handed mutably.
+        let bits = unsafe { (self.code().run)(std::ptr::addr_of_mut!(frame)) };
+        let next = (bits & 1 != 0, bits & 2 != 0, bits & 4 != 0);
+        Ran { taken: u64::from(bits >> 3), h: [frame.h_min, frame.h_max], next }
     }
 }
 
