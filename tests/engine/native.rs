@@ -192,26 +192,36 @@ fn a_run_that_changes_over_to_native_code_mid_way_is_the_same_to_the_bit() {
     }
 }
 
-/// Native code takes the plain steps between two instants with work in one call (`pb_step`'s
-/// loop, the state carried in registers): the same as the interpreter's steps one by one —
-/// every sample, the count of steps, the smallest and largest, the lamps, the peaks, and the
-/// very step where the budget of steps runs out — with samples at every step, at irregular
-/// instants and every 10 ms, on a time-scaled patch and on one with switches and stops.
+/// Native code takes the plain steps between two instants with work in one call (`pb_run`,
+/// each step a call of `pb_step`): the same as the interpreter's steps one by one — every
+/// sample, the count of steps, the smallest and largest, the lamps, the peaks, and the very step
+/// where the budget of steps runs out — with samples at every step, at irregular instants and
+/// every 10 ms, on a time-scaled patch, on one with switches and stops, and on a time-scaled one
+/// driven by a ramp whose breakpoints fall between grid points (each landed on, the runs of
+/// plain steps between them on the ramp's pieces).
 #[test]
 fn plain_steps_in_one_native_call_are_the_steps_one_by_one() {
     let instants: std::sync::Arc<[f64]> = (0..300).map(|k| 0.37 * k as f64 + 0.013 * (k % 7) as f64).collect();
-    for (path, t_end) in
-        [(root().join("examples/textbook/lorenz.yaml"), 4.0), (patches().join("fig4-baseline.yaml"), 6.0)]
-    {
-        let (native, interpreted) = both(&load(&path, &[], &[]), PotMode::Computed);
+    let ramp = ("u", "{ramp: [[0.0505, 0], [0.2003, 0.1], [0.4507, -0.1], [0.8001, 0.05]]}");
+    // Each patch, its settings, how long it runs, and whether it takes more steps than its
+    // grid's (a located switch, a command's breakpoint landed on).
+    let patches = [
+        (root().join("examples/textbook/lorenz.yaml"), None, 4.0, false),
+        (patches().join("fig4-baseline.yaml"), None, 6.0, true),
+        (root().join("examples/silverbox/silverbox.yaml"), Some(ramp), 1.0, true),
+    ];
+    for (path, set, t_end, more) in patches {
+        let sets: Vec<(String, String)> = set.iter().map(|(a, b)| (a.to_string(), b.to_string())).collect();
+        let (native, interpreted) = both(&load(&path, &[], &sets), PotMode::Computed);
         let base = RunConfig { t_end, dt: 1e-3, sample: 0.01, ..RunConfig::default() };
+        // Room for the grid's steps and two more.
+        let budget = (t_end / 1e-3) as usize + 2;
         let cases = [
             ("every 10 ms", base.clone()),
             ("every step", RunConfig { sample: 1e-3, ..base.clone() }),
             ("at recorded instants", RunConfig { instants: Some(instants.clone()), ..base.clone() }),
             ("peaks kept", RunConfig { peaks: true, ..base.clone() }),
-            // Room for the grid's steps and five more: Figure 4's located switches take more.
-            ("out of steps", RunConfig { max_steps: (t_end / 1e-3) as usize + 5, ..base.clone() }),
+            ("out of steps", RunConfig { max_steps: budget, ..base.clone() }),
         ];
         for (case, cfg) in cases {
             let what = format!("{} {case}", path.display());
@@ -226,8 +236,7 @@ fn plain_steps_in_one_native_call_are_the_steps_one_by_one() {
                 (a, b) => panic!("{what}: native {:?}, interpreted {:?}", a.map(|r| r.steps), b.map(|r| r.steps)),
             }
         }
-        let short = RunConfig { max_steps: (t_end / 1e-3) as usize + 5, ..base };
-        let switches = native.program().mode_count() > 0;
-        assert_eq!(native.run(&short).is_err(), switches, "{}: the grid and five steps more", path.display());
+        let short = RunConfig { max_steps: budget, ..base };
+        assert_eq!(native.run(&short).is_err(), more, "{}: the grid and two steps more", path.display());
     }
 }

@@ -154,8 +154,8 @@ struct Clock {
 /// grid point, landing on nothing, with no sample inside it and calling for no other mode
 /// (when `check_modes`), so that its instant is the common one (lamps and recorder). They are
 /// the steps of the general loop, to the bit, without its bookkeeping. Natively, every plain
-/// step up to the next instant with work (a sample due, the budget's end) is one call, the
-/// state in registers throughout (`Program::plain_run`). Stops at the first step that is not
+/// step up to the next instant with work (a sample due, the budget's end) is one call into it,
+/// which calls the step's own code for each (`Program::plain_run`). Stops at the first step that is not
 /// plain, leaving it untaken (the general loop takes it); true when the run halted.
 fn plain_steps(
     sim: &mut RunInProgress,

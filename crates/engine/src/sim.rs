@@ -355,7 +355,6 @@ impl<'m> RunInProgress<'m> {
         }
     }
 
-    /// Counts a step of size `h` (machine time); an error past the step budget.
     /// Counts `n` steps taken at once, the smallest and largest `h` among them (within the
     /// budget: the caller took no more than it leaves).
     pub fn count_steps(&mut self, n: usize, [lo, hi]: [f64; 2]) {
@@ -364,6 +363,7 @@ impl<'m> RunInProgress<'m> {
         self.h_max = self.h_max.max(hi);
     }
 
+    /// Counts a step of size `h` (machine time); an error past the step budget.
     pub fn count_step(&mut self, t: f64, h: f64) -> Result<(), RunError> {
         self.steps += 1;
         self.h_min = self.h_min.min(h);
