@@ -8,6 +8,7 @@ use crate::program::{Program, SANE};
 use cranelift_codegen::ir::condcodes::{FloatCC, IntCC};
 use cranelift_codegen::ir::types::{F64, I32, I64};
 use cranelift_codegen::ir::{InstBuilder, MemFlagsData, Value};
+use cranelift_frontend::Variable;
 use std::mem::offset_of;
 
 /// `pb_step`: from x₀ (`x`) with rates k₁ (`dx`) over the frame's `h` from its `t`, x₁ into the
@@ -87,37 +88,9 @@ pub(super) fn plain_run(e: &mut Emitter, p: &Program, frame: Value, [x, dx]: [Va
     let go_on = e.b.ins().band(more, plain);
     e.b.ins().brif(go_on, commit, &[], exit, &[]);
 
-    // The step taken; the next one from its end at grid point `grid + j` to `grid + j + 1`.
     e.b.switch_to_block(commit);
     e.b.seal_block(commit);
-    let h = load(e, F64, offset_of!(Frame, h));
-    let [lo_, hi_, tp_] = [lo, hi, tp].map(|v| e.b.use_var(v));
-    let (lo_, hi_) = (e.b.ins().fmin(lo_, h), e.b.ins().fmax(hi_, h));
-    for (from, to) in [(x1, x), (f1, dx)] {
-        let values = e.states(p, from);
-        e.store_pairs(&values, to);
-    }
-    let at = |e: &mut Emitter, k: Value| {
-        let g = e.b.ins().iadd(grid, k);
-        let g = e.b.ins().fcvt_from_uint(F64, g);
-        e.b.ins().fmul(g, h0)
-    };
-    let (t0, t1) = (at(e, j_), at(e, next));
-    let h1 = e.b.ins().fsub(t1, t0);
-    let tp1 = e.b.ins().fdiv(t1, beta);
-    let pp1 = piece_of(e, tp_, beta);
-    let times = [
-        (t0, offset_of!(Frame, t)),
-        (h1, offset_of!(Frame, h)),
-        (tp1, offset_of!(Frame, tp)),
-        (pp1, offset_of!(Frame, pp)),
-    ];
-    for (v, off) in times {
-        e.b.ins().store(mf, v, frame, off as i32);
-    }
-    for (var, v) in [(j, next), (tp, tp1), (lo, lo_), (hi, hi_)] {
-        e.b.def_var(var, v);
-    }
+    take(e, (p, frame), [x, dx, x1, f1], [grid, h0, beta], [j, tp, lo, hi], [j_, next]);
     e.b.ins().jump(body, &[]);
     e.b.seal_block(body);
 
@@ -131,6 +104,49 @@ pub(super) fn plain_run(e: &mut Emitter, p: &Program, frame: Value, [x, dx]: [Va
     let count = e.b.ins().ishl_imm_u(count, 3);
     let bits = e.b.ins().bor(bits, count);
     e.b.ins().return_(&[bits]);
+}
+
+/// The step just taken, the `next`-th (`j`: the count before it): its end copied on as the next
+/// one's start, the next timed from it, from grid point `grid + j` to `grid + j + 1` as
+/// `rk4::plain_steps` times it, and the count, the end's problem time and the smallest and
+/// largest step carried on (`vars`).
+fn take(
+    e: &mut Emitter,
+    (p, frame): (&Program, Value),
+    [x, dx, x1, f1]: [Value; 4],
+    [grid, h0, beta]: [Value; 3],
+    vars: [Variable; 4],
+    [j, next]: [Value; 2],
+) {
+    let mf = MemFlagsData::trusted();
+    let h = e.b.ins().load(F64, mf, frame, offset_of!(Frame, h) as i32);
+    let [lo, hi, tp] = [vars[2], vars[3], vars[1]].map(|v| e.b.use_var(v));
+    let (lo, hi) = (e.b.ins().fmin(lo, h), e.b.ins().fmax(hi, h));
+    for (from, to) in [(x1, x), (f1, dx)] {
+        let values = e.states(p, from);
+        e.store_pairs(&values, to);
+    }
+    let at = |e: &mut Emitter, k: Value| {
+        let g = e.b.ins().iadd(grid, k);
+        let g = e.b.ins().fcvt_from_uint(F64, g);
+        e.b.ins().fmul(g, h0)
+    };
+    let (t0, t1) = (at(e, j), at(e, next));
+    let h1 = e.b.ins().fsub(t1, t0);
+    let tp1 = e.b.ins().fdiv(t1, beta);
+    let pp1 = piece_of(e, tp, beta);
+    let times = [
+        (t0, offset_of!(Frame, t)),
+        (h1, offset_of!(Frame, h)),
+        (tp1, offset_of!(Frame, tp)),
+        (pp1, offset_of!(Frame, pp)),
+    ];
+    for (v, off) in times {
+        e.b.ins().store(mf, v, frame, off as i32);
+    }
+    for (var, v) in vars.into_iter().zip([next, tp1, lo, hi]) {
+        e.b.def_var(var, v);
+    }
 }
 
 /// `Program::piece_of`: the problem time `tp` itself on an unscaled patch, else a hair past it.
