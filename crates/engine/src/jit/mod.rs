@@ -64,6 +64,45 @@ impl Frame {
     }
 }
 
+impl Frame {
+    /// A step's frame: from (t, x) with rates `dx` over `h`, its end at problem time `tp`, its
+    /// pieces `pp`'s, written to `end`'s buffers.
+    #[allow(clippy::too_many_arguments)]
+    fn step(
+        p: &Program,
+        consts: &[f64],
+        [t, h, tp, pp]: [f64; 4],
+        (x, dx): (*const f64, *mut f64),
+        end: StepEnd,
+        modes: &Modes,
+        held: &[f64],
+    ) -> Frame {
+        let StepEnd { x1, f1, v, out } = end;
+        Frame {
+            tp,
+            pp,
+            x,
+            v: v.as_mut_ptr(),
+            dx,
+            switches: modes.switches.as_ptr(),
+            stops: modes.stops.as_ptr(),
+            held: held.as_ptr(),
+            out_switches: out.switches.as_mut_ptr(),
+            out_stops: out.stops.as_mut_ptr(),
+            t,
+            h,
+            x1: x1.as_mut_ptr(),
+            f1: f1.as_mut_ptr(),
+            ..Frame::new(p, consts)
+        }
+    }
+}
+
+/// A step's bits: (the modes differ, every amplifier within ±1, every state within ±`SANE`).
+fn step_bits(bits: u32) -> (bool, bool, bool) {
+    (bits & 1 != 0, bits & 2 != 0, bits & 4 != 0)
+}
+
 type EvalFn = unsafe extern "C" fn(*const Frame);
 type LiveFn = unsafe extern "C" fn(*const Frame) -> u32;
 
@@ -334,28 +373,12 @@ impl NativeCode for Native {
         modes: &Modes,
         held: &[f64],
     ) -> (bool, bool, bool) {
-        let StepEnd { x1, f1, v, out } = end;
-        let frame = Frame {
-            tp,
-            pp,
-            x: x0.as_ptr(),
-            v: v.as_mut_ptr(),
-            dx: k1.as_ptr() as *mut f64,
-            switches: modes.switches.as_ptr(),
-            stops: modes.stops.as_ptr(),
-            held: held.as_ptr(),
-            out_switches: out.switches.as_mut_ptr(),
-            out_stops: out.stops.as_mut_ptr(),
-            t,
-            h,
-            x1: x1.as_mut_ptr(),
-            f1: f1.as_mut_ptr(),
-            ..Frame::new(p, &self.consts)
-        };
+        let times = [t, h, tp, pp];
+        let frame = Frame::step(p, &self.consts, times, (x0.as_ptr(), k1.as_ptr() as *mut f64), end, modes, held);
         // SAFETY: as for `eval` and `live` together; the step reads x0 and k1 and writes x1 and
         // f1, each a state vector of the program's size, and the signal buffer.
         let bits = unsafe { (self.step_code().step)(&frame) };
-        (bits & 1 != 0, bits & 2 != 0, bits & 4 != 0)
+        step_bits(bits)
     }
 
     /// The plain steps of `run` in one call of `pb_run` (`step::plain_run`), once all the code
@@ -363,41 +386,25 @@ impl NativeCode for Native {
     fn plain_run(
         &self,
         p: &Program,
-        [t, h, tp, pp]: [f64; 4],
+        times: [f64; 4],
         run: Plain,
         (x, k): (&mut [f64], &mut [f64]),
         end: StepEnd,
         modes: &Modes,
         held: &[f64],
     ) -> Ran {
-        let StepEnd { x1, f1, v, out } = end;
         let mut frame = Frame {
-            tp,
-            pp,
-            x: x.as_mut_ptr(),
-            v: v.as_mut_ptr(),
-            dx: k.as_mut_ptr(),
-            switches: modes.switches.as_ptr(),
-            stops: modes.stops.as_ptr(),
-            held: held.as_ptr(),
-            out_switches: out.switches.as_mut_ptr(),
-            out_stops: out.stops.as_mut_ptr(),
-            t,
-            h,
-            x1: x1.as_mut_ptr(),
-            f1: f1.as_mut_ptr(),
             grid: run.grid,
             h0: run.h0,
             n: run.n.clamp(1, MAX_RUN),
             mask: if run.modes { 7 } else { 6 },
             step: self.step_code().step as *const u8,
-            ..Frame::new(p, &self.consts)
+            ..Frame::step(p, &self.consts, times, (x.as_mut_ptr(), k.as_mut_ptr()), end, modes, held)
         };
         // SAFETY: as for `step_end`; the run also writes x and k, state vectors of the
         // program's size, and the frame, which it is handed mutably.
         let bits = unsafe { (self.code().run)(std::ptr::addr_of_mut!(frame)) };
-        let next = (bits & 1 != 0, bits & 2 != 0, bits & 4 != 0);
-        Ran { taken: u64::from(bits >> 3), h: [frame.h_min, frame.h_max], next }
+        Ran { taken: u64::from(bits >> 3), h: [frame.h_min, frame.h_max], next: step_bits(bits) }
     }
 }
 
