@@ -6,8 +6,9 @@
 //! the linearised hold-outs read, is the problem's exact one where it has one: there a slope
 //! is wanted, not a chord. (Levenberg–Marquardt on exact Jacobians was measured: the same
 //! verdicts and values on the benchmark's sets, at 1.5 times the simulations — a direction of
-//! the engine's sensitivities costs about what a run does.) Nothing here knows of models or recordings: `fit.rs` poses a
-//! model as a [`LeastSquares`] problem, and the tests pose analytic ones.
+//! the engine's sensitivities costs about what a run does.) It stops once a step buys less than
+//! the residuals can tell ([`RESOLVED`]). Nothing here knows of models or recordings: `fit.rs`
+//! poses a model as a [`LeastSquares`] problem, and the tests pose analytic ones.
 
 use levenberg_marquardt::{LeastSquaresProblem, LevenbergMarquardt};
 use nalgebra::{DMatrix, DVector, Dyn, Owned};
@@ -43,6 +44,20 @@ pub struct Optimum {
 
 /// The finite-difference step in box coordinates: large enough to see past stick–slip.
 const STEP: f64 = 0.01;
+
+/// A step that changes the sum of squares by less than this share of one residual's mean
+/// square buys nothing the residuals can tell: Δχ² = 0.01, with σ² estimated from the residuals
+/// themselves as the intervals estimate it, so the optimum lies within a tenth of a standard
+/// error of where the step lands.
+const RESOLVED: f64 = 0.01;
+
+/// The `ftol` of Levenberg–Marquardt for `m` residuals: it stops once a step's predicted and
+/// actual reductions of the sum of squares are both at most [`RESOLVED`] · SSE/m — not at the
+/// default 30 ε, which it never reaches on a simulated cost (its last steps move a parameter by
+/// 10⁻⁷ of its box and run out of patience).
+fn resolution(m: usize) -> f64 {
+    (RESOLVED / m.max(1) as f64).max(30.0 * f64::EPSILON)
+}
 
 /// The problem in box coordinates, as Levenberg–Marquardt takes it: each parameter in [0, 1].
 struct Boxed<'a, P: LeastSquares> {
@@ -175,7 +190,9 @@ pub fn minimise<P: LeastSquares>(
     };
     b.set_params(&u0);
     b.r.as_ref()?;
-    let (b, _) = LevenbergMarquardt::new().with_patience(patience).with_stepbound(0.5).minimize(b);
+    let ftol = resolution(b.r.as_ref()?.len());
+    let lm = LevenbergMarquardt::new().with_patience(patience).with_stepbound(0.5).with_ftol(ftol);
+    let (b, _) = lm.minimize(b);
     let values = b.values(&b.u);
     // Back to physical units: ∂r/∂p = ∂r/∂u / (hi − lo).
     let jacobian = b.r.as_ref().and_then(|r| b.jacobian_at(&b.u, r, true)).map(|mut j| {
@@ -269,5 +286,57 @@ mod tests {
         let o = minimise(&Holed, &[2.0], None, 50).unwrap();
         assert!((o.values[0] - 1.0).abs() < 1e-9, "{:?}", o.values);
         assert_eq!(scan(&Holed, &[3.5], None), vec![1.0], "the scan's grid point nearest the minimum");
+    }
+
+    /// A decay y = a·e^(−b·t) through 400 noisy points (a fixed pseudo-random noise of sd
+    /// 0.1), its evaluations counted.
+    struct Noisy {
+        t: Vec<f64>,
+        y: Vec<f64>,
+        evaluations: std::sync::atomic::AtomicUsize,
+    }
+
+    impl LeastSquares for Noisy {
+        fn bounds(&self) -> Vec<(f64, f64)> {
+            vec![(0.1, 10.0), (0.01, 5.0)]
+        }
+        fn residuals(&self, v: &[f64]) -> Option<DVector<f64>> {
+            self.evaluations.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+            let r = self.t.iter().zip(&self.y).map(|(t, y)| v[0] * (-v[1] * t).exp() - y);
+            Some(DVector::from_iterator(self.t.len(), r))
+        }
+    }
+
+    #[test]
+    fn the_fit_stops_within_a_tenth_of_a_standard_error_once_a_step_buys_nothing_more() {
+        let t: Vec<f64> = (0..400).map(|i| f64::from(i) / 100.0).collect();
+        // A linear congruential generator's uniforms, scaled to sd 0.1.
+        let mut state = 12345u64;
+        let mut noise = || {
+            state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            ((state >> 11) as f64 / (1u64 << 53) as f64 - 0.5) * 0.1 * 12f64.sqrt()
+        };
+        let y: Vec<f64> = t.iter().map(|t| 2.5 * (-0.8 * t).exp() + noise()).collect();
+        // The optimum and its standard errors by Gauss–Newton on the exact Jacobian.
+        let (mut v, mut cov) = ([2.0, 1.0], nalgebra::Matrix2::zeros());
+        for _ in 0..50 {
+            let (mut jtj, mut jtr, mut sse) = (nalgebra::Matrix2::zeros(), nalgebra::Vector2::zeros(), 0.0);
+            for (t, y) in t.iter().zip(&y) {
+                let e = (-v[1] * t).exp();
+                let (r, j) = (v[0] * e - y, nalgebra::Vector2::new(e, -v[0] * t * e));
+                (jtj, jtr, sse) = (jtj + j * j.transpose(), jtr + j * r, sse + r * r);
+            }
+            let inv = jtj.try_inverse().unwrap();
+            let d = inv * jtr;
+            (v, cov) = ([v[0] - d[0], v[1] - d[1]], inv * (sse / (t.len() as f64 - 2.0)));
+        }
+        let p = Noisy { t, y, evaluations: 0.into() };
+        let o = minimise(&p, &[1.0, 1.0], Some(&[2.0, 1.0]), 100).unwrap();
+        let off: Vec<f64> = (0..2).map(|i| (o.values[i] - v[i]) / cov[(i, i)].sqrt()).collect();
+        assert!(off.iter().all(|d| d.abs() < 0.1), "{off:?} standard errors from the optimum");
+        // A few steps, each with its two differences, and the Jacobian at the optimum; not the
+        // 300 the patience allows, spent moving the values by 10⁻¹⁰ of a standard error.
+        let used = p.evaluations.load(std::sync::atomic::Ordering::Relaxed);
+        assert!(used <= 20, "{used} evaluations");
     }
 }
