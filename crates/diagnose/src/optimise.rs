@@ -1,6 +1,7 @@
 //! The optimiser under every fit: a least-squares problem over a box of parameters, minimised
 //! by a coarse scan of the box (which includes the neutral point) and then Levenberg–Marquardt
-//! in box-normalised coordinates with forward differences of 1 % of the box. The cost of a
+//! in box-normalised coordinates with forward differences of 1 % of the box (a chord, kept
+//! until a step has moved the point by more than its width). The cost of a
 //! simulated model is not smooth (stiction and dead bands switch), hence the scan first and
 //! the wide difference step. The Jacobian returned at the optimum, which the intervals and
 //! the linearised hold-outs read, is the problem's exact one where it has one: there a slope
@@ -65,6 +66,8 @@ struct Boxed<'a, P: LeastSquares> {
     bounds: Vec<(f64, f64)>,
     u: DVector<f64>,
     r: Option<DVector<f64>>,
+    /// The last chord Jacobian of Levenberg–Marquardt's steps and the point it was taken at.
+    chord: std::sync::Mutex<Option<(DVector<f64>, DMatrix<f64>)>>,
 }
 
 impl<P: LeastSquares> Boxed<'_, P> {
@@ -164,14 +167,23 @@ impl<P: LeastSquares> LeastSquaresProblem<f64, Dyn, Dyn> for Boxed<'_, P> {
         self.r.clone()
     }
 
+    /// The chord Jacobian at the step's point: the last one again while the point lies within
+    /// a chord's width ([`STEP`]) of where it was taken — a chord there reads the same slope to
+    /// the curvature over that width, as a new one would, and costs a simulation a parameter.
     fn jacobian(&self) -> Option<DMatrix<f64>> {
-        self.jacobian_at(&self.u, self.r.as_ref()?, false)
+        let mut chord = self.chord.lock().unwrap_or_else(|p| p.into_inner());
+        if let Some((_, j)) = chord.as_ref().filter(|(at, _)| (&self.u - at).amax() < STEP) {
+            return Some(j.clone());
+        }
+        let j = self.jacobian_at(&self.u, self.r.as_ref()?, false)?;
+        *chord = Some((self.u.clone(), j.clone()));
+        Some(j)
     }
 }
 
 fn boxed<P: LeastSquares>(problem: &P) -> Boxed<'_, P> {
     let bounds = problem.bounds();
-    Boxed { problem, u: DVector::zeros(bounds.len()), bounds, r: None }
+    Boxed { problem, u: DVector::zeros(bounds.len()), bounds, r: None, chord: Default::default() }
 }
 
 /// The minimum of `problem`: from `start` (physical units), or from the best point of a scan
@@ -307,8 +319,9 @@ mod tests {
         }
     }
 
-    #[test]
-    fn the_fit_stops_within_a_tenth_of_a_standard_error_once_a_step_buys_nothing_more() {
+    /// The noisy decay, its optimum and that optimum's standard errors (Gauss–Newton on the
+    /// exact Jacobian).
+    fn noisy_decay() -> (Noisy, [f64; 2], [f64; 2]) {
         let t: Vec<f64> = (0..400).map(|i| f64::from(i) / 100.0).collect();
         // A linear congruential generator's uniforms, scaled to sd 0.1.
         let mut state = 12345u64;
@@ -330,13 +343,32 @@ mod tests {
             let d = inv * jtr;
             (v, cov) = ([v[0] - d[0], v[1] - d[1]], inv * (sse / (t.len() as f64 - 2.0)));
         }
-        let p = Noisy { t, y, evaluations: 0.into() };
+        (Noisy { t, y, evaluations: 0.into() }, v, [cov[(0, 0)].sqrt(), cov[(1, 1)].sqrt()])
+    }
+
+    #[test]
+    fn the_fit_stops_within_a_tenth_of_a_standard_error_once_a_step_buys_nothing_more() {
+        let (p, v, se) = noisy_decay();
         let o = minimise(&p, &[1.0, 1.0], Some(&[2.0, 1.0]), 100).unwrap();
-        let off: Vec<f64> = (0..2).map(|i| (o.values[i] - v[i]) / cov[(i, i)].sqrt()).collect();
+        let off: Vec<f64> = (0..2).map(|i| (o.values[i] - v[i]) / se[i]).collect();
         assert!(off.iter().all(|d| d.abs() < 0.1), "{off:?} standard errors from the optimum");
         // A few steps, each with its two differences, and the Jacobian at the optimum; not the
         // 300 the patience allows, spent moving the values by 10⁻¹⁰ of a standard error.
         let used = p.evaluations.load(std::sync::atomic::Ordering::Relaxed);
         assert!(used <= 20, "{used} evaluations");
+    }
+
+    #[test]
+    fn a_chord_is_taken_again_only_once_the_point_has_moved_past_its_width() {
+        // Started within half a chord's width of the optimum, every step stays inside it: the
+        // start, one chord (two evaluations), two trial steps and the Jacobian at the optimum
+        // (two more). A chord at each accepted step would make it 9.
+        let (p, v, se) = noisy_decay();
+        let start = [v[0] + 0.004 * 9.9, v[1] - 0.004 * 4.99];
+        let o = minimise(&p, &[1.0, 1.0], Some(&start), 100).unwrap();
+        let off: Vec<f64> = (0..2).map(|i| (o.values[i] - v[i]) / se[i]).collect();
+        assert!(off.iter().all(|d| d.abs() < 0.1), "{off:?} standard errors from the optimum");
+        let used = p.evaluations.load(std::sync::atomic::Ordering::Relaxed);
+        assert!(used <= 7, "{used} evaluations");
     }
 }
