@@ -10,7 +10,7 @@
 //! beyond a recalibration. Calibration parameters stand after a model's hypothesis parameters
 //! in its parameter vector.
 
-use crate::fit::{fit, Fit};
+use crate::fit::{fit_best, Fit};
 use crate::model::{Model, SimError};
 use crate::nuisance::Context;
 use patchboard_patch::Patch;
@@ -54,18 +54,7 @@ pub fn calibrate(model: &Model, ctx: Context) -> Result<Calibrated, SimError> {
     let starts = [nominal.clone(), at(0.5), at(0.25), at(0.75)];
     // A start the patch cannot be simulated from (a constant that makes it diverge) is passed
     // over; only when none can be is the calibration a failure.
-    let mut best: Option<Fit> = None;
-    let mut failed = None;
-    for s in &starts {
-        match fit(model, ctx, Some(s), 20) {
-            Ok(f) if best.as_ref().is_none_or(|b| f.sse < b.sse) => best = Some(f),
-            Ok(_) => {}
-            Err(e) => failed = Some(e),
-        }
-    }
-    let Some(fit) = best else {
-        return Err(failed.unwrap_or_else(|| SimError::Patch("the calibration has no start".into())));
-    };
+    let fit = fit_best(model, ctx, &starts, 20)?;
     let n = cal.params.len();
     let k0 = model.hypothesis_params();
     let mut correlations = vec![vec![0.0; n]; n];

@@ -6,7 +6,7 @@ use crate::colour::NoiseEstimate;
 use crate::diagnosis::Diagnosis;
 use crate::diagnosis::Finding;
 use crate::experiment::{separate, Experiment};
-use crate::fit::{fit, holdout, mean, Fit};
+use crate::fit::{fit_values, holdout, mean, Fit};
 use crate::model::{Model, SimError};
 use crate::nuisance::Context;
 use crate::stages::{Explanation, Explored, Search};
@@ -56,8 +56,8 @@ impl Search<'_> {
                 let m = self.model_of(&x.chosen[..=k])?;
                 let mut start = x.fit.values[..offset + n].to_vec();
                 start.extend(self.base_model.calibration_values(&x.fit.values[self.hyp_count(&x.chosen)..]));
-                let f = fit(&m, ctx, Some(&start), 3)?;
-                (m, f.values)
+                let values = fit_values(&m, ctx, Some(&start), 3)?;
+                (m, values)
             };
             let ho = holdout(&m, ctx, &values)?;
             let after = mean(&ho);

@@ -81,9 +81,52 @@ pub fn fit(model: &Model, ctx: Context, start: Option<&[f64]>, patience: usize) 
         return finish(model, ctx, &[], None);
     }
     let Some(o) = optimise::minimise(&Posed { model, ctx }, &model.neutral(), start, patience) else {
-        return Err(SimError::Patch(format!("model {:?} cannot be simulated at its starting point", ids(model))));
+        return Err(unstarted(model));
     };
     finish(model, ctx, &o.values, o.jacobian)
+}
+
+/// The values [`fit`] finds, the same to the bit, without the Jacobian at the optimum (one
+/// simulation and one a parameter, or a difference of runs a parameter): for a refit whose
+/// values alone are read — a held-out fold, a share's partial model.
+pub fn fit_values(model: &Model, ctx: Context, start: Option<&[f64]>, patience: usize) -> Result<Vec<f64>, SimError> {
+    if model.params().is_empty() {
+        return Ok(model.complete(&[]));
+    }
+    match optimise::descend(&Posed { model, ctx }, &model.neutral(), start, patience) {
+        Some(d) => Ok(model.complete(&d.values())),
+        None => Err(unstarted(model)),
+    }
+}
+
+/// The best of [`fit`] from each of `starts` (the least sum of squares, the first of equals),
+/// the Jacobian taken at its optimum alone; the last error when none can be fitted.
+pub fn fit_best(model: &Model, ctx: Context, starts: &[Vec<f64>], patience: usize) -> Result<Fit, SimError> {
+    if model.params().is_empty() {
+        return finish(model, ctx, &[], None);
+    }
+    let posed = Posed { model, ctx };
+    let (mut best, mut failed) = (None, None);
+    for s in starts {
+        let Some(d) = optimise::descend(&posed, &model.neutral(), Some(s), patience) else {
+            failed = Some(unstarted(model));
+            continue;
+        };
+        match finish(model, ctx, &d.values(), None) {
+            Ok(f) if best.as_ref().is_none_or(|(_, sse)| f.sse < *sse) => best = Some((d, f.sse)),
+            Ok(_) => {}
+            Err(e) => failed = Some(e),
+        }
+    }
+    let Some((d, _)) = best else {
+        return Err(failed.unwrap_or_else(|| SimError::Patch("no start to fit from".into())));
+    };
+    let o = d.optimum();
+    finish(model, ctx, &o.values, o.jacobian)
+}
+
+fn unstarted(model: &Model) -> SimError {
+    SimError::Patch(format!("model {:?} cannot be simulated at its starting point", ids(model)))
 }
 
 /// The best point of the coarse scan (and of `also`, physical units, when given), as a fit
@@ -227,7 +270,7 @@ pub fn holdout(model: &Model, ctx: Context, start: &[f64]) -> Result<BTreeMap<St
             let values = if start.is_empty() {
                 Vec::new()
             } else {
-                fit(model, Context { runs: &train, ..ctx }, Some(start), 2)?.values
+                fit_values(model, Context { runs: &train, ..ctx }, Some(start), 2)?
             };
             let test = std::slice::from_ref(&runs[i]);
             let res = held_out(model, Context { runs: &train, ..ctx }, test, &values)?;

@@ -195,25 +195,50 @@ pub fn minimise<P: LeastSquares>(
     start: Option<&[f64]>,
     patience: usize,
 ) -> Option<Optimum> {
+    descend(problem, neutral, start, patience).map(Descent::optimum)
+}
+
+/// Where Levenberg–Marquardt stopped, before the Jacobian there is taken: a fit whose values
+/// alone are read (a held-out fold), or one of several starts, need not take it.
+pub struct Descent<'a, P: LeastSquares>(Boxed<'a, P>);
+
+impl<P: LeastSquares> Descent<'_, P> {
+    /// The values, physical units: [`minimise`]'s to the bit.
+    pub fn values(&self) -> Vec<f64> {
+        self.0.values(&self.0.u)
+    }
+
+    /// The values and the Jacobian of the residuals there, physical units.
+    pub fn optimum(self) -> Optimum {
+        let b = self.0;
+        // Back to physical units: ∂r/∂p = ∂r/∂u / (hi − lo).
+        let jacobian = b.r.as_ref().and_then(|r| b.jacobian_at(&b.u, r, true)).map(|mut j| {
+            for (c, (lo, hi)) in b.bounds.iter().enumerate() {
+                j.column_mut(c).scale_mut(1.0 / (hi - lo));
+            }
+            j
+        });
+        Optimum { values: b.values(&b.u), jacobian }
+    }
+}
+
+/// Levenberg–Marquardt from `start` or the scan's best point, as [`minimise`] takes it, to where
+/// it stops.
+pub fn descend<'a, P: LeastSquares>(
+    problem: &'a P,
+    neutral: &[f64],
+    start: Option<&[f64]>,
+    patience: usize,
+) -> Option<Descent<'a, P>> {
     let mut b = boxed(problem);
     let u0 = match start {
         Some(v) => b.to_u(v),
         None => b.scan(&b.to_u(neutral), None),
     };
     b.set_params(&u0);
-    b.r.as_ref()?;
     let ftol = resolution(b.r.as_ref()?.len());
     let lm = LevenbergMarquardt::new().with_patience(patience).with_stepbound(0.5).with_ftol(ftol);
-    let (b, _) = lm.minimize(b);
-    let values = b.values(&b.u);
-    // Back to physical units: ∂r/∂p = ∂r/∂u / (hi − lo).
-    let jacobian = b.r.as_ref().and_then(|r| b.jacobian_at(&b.u, r, true)).map(|mut j| {
-        for (c, (lo, hi)) in b.bounds.iter().enumerate() {
-            j.column_mut(c).scale_mut(1.0 / (hi - lo));
-        }
-        j
-    });
-    Some(Optimum { values, jacobian })
+    Some(Descent(lm.minimize(b).0))
 }
 
 /// The best point of the scan of the box alone (`neutral` among its points, and `also`,
@@ -370,5 +395,19 @@ mod tests {
         assert!(off.iter().all(|d| d.abs() < 0.1), "{off:?} standard errors from the optimum");
         let used = p.evaluations.load(std::sync::atomic::Ordering::Relaxed);
         assert!(used <= 7, "{used} evaluations");
+    }
+
+    #[test]
+    fn a_descent_stops_where_the_fit_does_and_spares_the_jacobian_there() {
+        let (p, _, _) = noisy_decay();
+        let count = |p: &Noisy| p.evaluations.swap(0, std::sync::atomic::Ordering::Relaxed);
+        let o = minimise(&p, &[1.0, 1.0], Some(&[2.0, 1.0]), 100).unwrap();
+        let with = count(&p);
+        let d = descend(&p, &[1.0, 1.0], Some(&[2.0, 1.0]), 100).unwrap();
+        let without = count(&p);
+        assert_eq!(d.values(), o.values, "the same values, to the bit");
+        assert_eq!(with - without, 2, "the Jacobian at the optimum: a difference a parameter");
+        let again = d.optimum();
+        assert_eq!((again.values, again.jacobian), (o.values, o.jacobian));
     }
 }
