@@ -371,15 +371,21 @@ mod tests {
         (Noisy { t, y, evaluations: 0.into() }, v, [cov[(0, 0)].sqrt(), cov[(1, 1)].sqrt()])
     }
 
+    /// The noisy decay fitted from `start` (given its optimum): how many standard errors each
+    /// value lands from that optimum, and how many evaluations the fit took.
+    fn fitted_from(start: impl Fn([f64; 2]) -> [f64; 2]) -> ([f64; 2], usize) {
+        let (p, v, se) = noisy_decay();
+        let o = minimise(&p, &[1.0, 1.0], Some(&start(v)), 100).unwrap();
+        let off = [0, 1].map(|i| (o.values[i] - v[i]) / se[i]);
+        (off, p.evaluations.load(std::sync::atomic::Ordering::Relaxed))
+    }
+
     #[test]
     fn the_fit_stops_within_a_tenth_of_a_standard_error_once_a_step_buys_nothing_more() {
-        let (p, v, se) = noisy_decay();
-        let o = minimise(&p, &[1.0, 1.0], Some(&[2.0, 1.0]), 100).unwrap();
-        let off: Vec<f64> = (0..2).map(|i| (o.values[i] - v[i]) / se[i]).collect();
+        let (off, used) = fitted_from(|_| [2.0, 1.0]);
         assert!(off.iter().all(|d| d.abs() < 0.1), "{off:?} standard errors from the optimum");
         // A few steps, each with its two differences, and the Jacobian at the optimum; not the
         // 300 the patience allows, spent moving the values by 10⁻¹⁰ of a standard error.
-        let used = p.evaluations.load(std::sync::atomic::Ordering::Relaxed);
         assert!(used <= 20, "{used} evaluations");
     }
 
@@ -388,12 +394,8 @@ mod tests {
         // Started within half a chord's width of the optimum, every step stays inside it: the
         // start, one chord (two evaluations), two trial steps and the Jacobian at the optimum
         // (two more). A chord at each accepted step would make it 9.
-        let (p, v, se) = noisy_decay();
-        let start = [v[0] + 0.004 * 9.9, v[1] - 0.004 * 4.99];
-        let o = minimise(&p, &[1.0, 1.0], Some(&start), 100).unwrap();
-        let off: Vec<f64> = (0..2).map(|i| (o.values[i] - v[i]) / se[i]).collect();
+        let (off, used) = fitted_from(|v| [v[0] + 0.004 * 9.9, v[1] - 0.004 * 4.99]);
         assert!(off.iter().all(|d| d.abs() < 0.1), "{off:?} standard errors from the optimum");
-        let used = p.evaluations.load(std::sync::atomic::Ordering::Relaxed);
         assert!(used <= 7, "{used} evaluations");
     }
 
