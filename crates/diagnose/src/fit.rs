@@ -65,6 +65,23 @@ impl LeastSquares for Posed<'_> {
         self.model.noted(&j);
         j.ok()
     }
+    /// Run by run, the heaviest first (the most residuals), each adding at least its sum of
+    /// squares with offsets of its own ([`Context::run_floor`]), the calibration prior's from
+    /// the start: stopped once that exceeds `bound`.
+    fn cost_above(&self, values: &[f64], bound: f64) -> Option<f64> {
+        let (model, ctx) = (self.model, self.ctx);
+        let mut floor: f64 = model.prior_residuals(values, ctx.sigma).iter().map(|x| x * x).sum();
+        let mut order: Vec<usize> = (0..ctx.runs.len()).collect();
+        order.sort_by_key(|&i| std::cmp::Reverse(ctx.runs[i].channels.values().map(Vec::len).sum::<usize>()));
+        for i in order {
+            let pred = model.simulate(std::slice::from_ref(&ctx.runs[i]), values).ok()?;
+            floor += ctx.run_floor(i, &pred[0]);
+            if floor > bound {
+                return Some(floor);
+            }
+        }
+        self.residuals(values).map(|r| r.norm_squared())
+    }
     fn scanned(&self) -> usize {
         // A patch fitted alone (its calibration) is scanned whole.
         match self.model.hypothesis_params() {

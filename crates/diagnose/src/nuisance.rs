@@ -351,4 +351,16 @@ impl Context<'_> {
     pub fn residuals(&self, pred: &[Prediction]) -> Residuals {
         residuals(self.runs, pred, self.scales, self.nuis)
     }
+
+    /// A floor under what run `i`'s residuals add to the sum of squares, from its prediction `pred`
+    /// alone: its own with offsets of its own where the set's are shared by every run (which
+    /// only the whole set solves: offsets of its own fit it at least as well).
+    pub fn run_floor(&self, i: usize, pred: &Prediction) -> f64 {
+        let offsets = match self.nuis.offsets {
+            Offsets::None => Offsets::None,
+            Offsets::Common | Offsets::PerRun | Offsets::Auto => Offsets::PerRun,
+        };
+        let nuis = Nuisances { offsets, ..self.nuis };
+        residuals(std::slice::from_ref(&self.runs[i]), std::slice::from_ref(pred), self.scales, nuis).sse()
+    }
 }

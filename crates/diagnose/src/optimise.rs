@@ -33,6 +33,13 @@ pub trait LeastSquares: Sync {
     fn jacobian(&self, _values: &[f64]) -> Option<DMatrix<f64>> {
         None
     }
+    /// The sum of squares at `values`, or — once it is known to exceed `bound` — a lower bound
+    /// of it that does: a problem whose residuals come in parts (a recording set's runs) may
+    /// stop evaluating there. The scan asks, for a point that cannot be its best. The default
+    /// evaluates everything.
+    fn cost_above(&self, values: &[f64], _bound: f64) -> Option<f64> {
+        self.residuals(values).map(|r| r.norm_squared())
+    }
 }
 
 /// Where the optimiser stopped: the values (physical units) and the Jacobian of the residuals
@@ -117,7 +124,10 @@ impl<P: LeastSquares> Boxed<'_, P> {
     /// The best point of a coarse grid over the box, the neutral point among them (9 points a
     /// side for one parameter — a parameter that moves a resonance makes the misfit wave, and 5
     /// points miss its valley —, 5 for two, 3 for more, at most 81 in all; beyond four
-    /// parameters the rest stay neutral), and `also` when given.
+    /// parameters the rest stay neutral), and `also` when given. A grid point is evaluated only
+    /// until its cost is known to exceed the best of the points evaluated before it
+    /// ([`LeastSquares::cost_above`]), which cannot make it the best: the point found is the
+    /// one a whole evaluation of every point finds.
     fn scan(&self, neutral: &DVector<f64>, also: Option<DVector<f64>>) -> DVector<f64> {
         let n = self.problem.scanned().min(neutral.len());
         let side: usize = match n {
@@ -140,12 +150,43 @@ impl<P: LeastSquares> Boxed<'_, P> {
                 )
             })
             .collect();
-        grid.push(neutral.clone());
-        grid.extend(also);
-        let costs: Vec<f64> =
-            grid.par_iter().map(|u| self.eval(u).map_or(f64::INFINITY, |r| r.norm_squared())).collect();
+        let cost = |r: Option<DVector<f64>>| r.map_or(f64::INFINITY, |r| r.norm_squared());
+        let known: Vec<DVector<f64>> = std::iter::once(neutral.clone()).chain(also).collect();
+        let first: Vec<f64> = known.par_iter().map(|u| cost(self.eval(u))).collect();
+        let near = &known[first.iter().enumerate().min_by(|a, b| a.1.total_cmp(b.1)).map_or(0, |(i, _)| i)];
+        let mut costs = self.bounded(&grid, near, first.iter().copied().fold(f64::INFINITY, f64::min));
+        grid.extend(known);
+        costs.extend(first);
         let best = costs.iter().enumerate().min_by(|a, b| a.1.total_cmp(b.1)).map_or(0, |(i, _)| i);
         grid.swap_remove(best)
+    }
+
+    /// The costs of `grid`'s points, each evaluated only until it is known to exceed the best
+    /// found before it, `best` to begin with. In waves: the points by their distance from
+    /// `near` (the valley is likely there), 2, 4, 8… at a time — a wave runs in parallel, and a
+    /// good point found early bounds more of the rest. The bounds are the same however many
+    /// threads ran, and so are the costs and the count.
+    fn bounded(&self, grid: &[DVector<f64>], near: &DVector<f64>, mut best: f64) -> Vec<f64> {
+        let mut order: Vec<usize> = (0..grid.len()).collect();
+        order.sort_by(|&a, &b| (&grid[a] - near).norm_squared().total_cmp(&(&grid[b] - near).norm_squared()));
+        let mut costs = vec![f64::INFINITY; grid.len()];
+        let (mut rest, mut size) = (&order[..], 2);
+        while !rest.is_empty() {
+            let (wave, after) = rest.split_at(size.min(rest.len()));
+            (rest, size) = (after, size * 2);
+            // Stopped a hair above the bound: a floor summed in another order than the whole
+            // cost may differ from it in its last bits.
+            let bound = best * (1.0 + 1e-9);
+            let found: Vec<f64> = wave
+                .par_iter()
+                .map(|&i| self.problem.cost_above(&self.values(&grid[i]), bound).unwrap_or(f64::INFINITY))
+                .collect();
+            for (&i, c) in wave.iter().zip(found) {
+                costs[i] = c;
+                best = best.min(c);
+            }
+        }
+        costs
     }
 }
 
@@ -411,5 +452,55 @@ mod tests {
         assert_eq!(with - without, 2, "the Jacobian at the optimum: a difference a parameter");
         let again = d.optimum();
         assert_eq!((again.values, again.jacobian), (o.values, o.jacobian));
+    }
+    /// A misfit in four parts (a recording set's runs), wavy in its first parameter, each
+    /// part's evaluations counted; `whole` evaluates every part of every point.
+    struct Parts {
+        whole: bool,
+        evaluated: std::sync::atomic::AtomicUsize,
+    }
+
+    impl Parts {
+        fn part(&self, k: usize, v: &[f64]) -> [f64; 3] {
+            self.evaluated.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+            let w = k as f64 + 1.0;
+            [(v[0] - 2.7) * w, 0.5 * (3.0 * v[0] + v[1]).sin() * w, (v[1] - 0.3) * (w - 0.5)]
+        }
+    }
+
+    impl LeastSquares for Parts {
+        fn bounds(&self) -> Vec<(f64, f64)> {
+            vec![(0.0, 4.0), (-1.0, 1.0)]
+        }
+        fn residuals(&self, v: &[f64]) -> Option<DVector<f64>> {
+            Some(DVector::from_iterator(12, (0..4).flat_map(|k| self.part(k, v))))
+        }
+        fn cost_above(&self, v: &[f64], bound: f64) -> Option<f64> {
+            if self.whole {
+                return self.residuals(v).map(|r| r.norm_squared());
+            }
+            let mut sum = 0.0;
+            for k in (0..4).rev() {
+                sum += self.part(k, v).iter().map(|x| x * x).sum::<f64>();
+                if sum > bound {
+                    return Some(sum);
+                }
+            }
+            Some(sum)
+        }
+    }
+
+    #[test]
+    fn the_scan_stops_a_point_once_it_cannot_be_the_best_and_finds_what_a_whole_scan_does() {
+        let parts = |whole| Parts { whole, evaluated: 0.into() };
+        for (neutral, also) in [([0.5, 0.0], None), ([3.5, -0.5], Some([2.0, 0.8])), ([2.7, 0.3], None)] {
+            let (pruned, whole) = (parts(false), parts(true));
+            let found = scan(&pruned, &neutral, also.as_ref().map(|a| &a[..]));
+            assert_eq!(found, scan(&whole, &neutral, also.as_ref().map(|a| &a[..])), "from {neutral:?}");
+            let count = |p: &Parts| p.evaluated.load(std::sync::atomic::Ordering::Relaxed);
+            // 5 × 5 points, the neutral one and `also`, four parts each.
+            assert_eq!(count(&whole), 4 * (25 + 1 + usize::from(also.is_some())));
+            assert!(count(&pruned) < count(&whole) * 2 / 3, "{} of {} parts", count(&pruned), count(&whole));
+        }
     }
 }
