@@ -50,6 +50,14 @@ fn unknown_input_suggests_the_closest_id() {
     golden("unknown_input");
 }
 #[test]
+fn a_typo_is_taken_for_another_component_not_the_one_it_is_in() {
+    golden("typo_of_another");
+}
+#[test]
+fn a_list_where_one_input_goes_says_where_a_list_goes() {
+    golden("input_list");
+}
+#[test]
 fn duplicate_id() {
     golden("duplicate");
 }

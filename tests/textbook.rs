@@ -73,6 +73,28 @@ fn spring_mass_damper_step_response() {
     }
 }
 
+/// The worked example of docs/scaling.md: the physical units in, the physical units out.
+#[test]
+fn a_mass_on_a_spring_scaled_from_its_physical_units() {
+    let (m, c, k, f, t0): (f64, f64, f64, f64, f64) = (2.0, 0.8, 50.0, 10.0, 0.5);
+    let (w, z) = ((k / m).sqrt(), c / (2.0 * (k * m).sqrt()));
+    let wd = w * (1.0 - z * z).sqrt();
+    let x = |t: f64| {
+        let s = (t - t0).max(0.0);
+        f / k * (1.0 - (-z * w * s).exp() * ((wd * s).cos() + z / (1.0f64 - z * z).sqrt() * (wd * s).sin()))
+    };
+    let v = |t: f64| {
+        let s = (t - t0).max(0.0);
+        f / k * w / (1.0f64 - z * z).sqrt() * (-z * w * s).exp() * (wd * s).sin()
+    };
+    for method in METHODS {
+        let r = run(&textbook("spring-mass-damper-si.yaml"), 10.0, method);
+        let (ex, ev) = (worst(&r, "x", |_, t| x(t)), worst(&r, "v", |_, t| v(t)));
+        println!("mass on a spring, {method}: x {ex:.1e}, ẋ {ev:.1e} of full scale");
+        assert!(ex < tolerance(method) && ev < tolerance(method), "{method}: {ex:e}, {ev:e}");
+    }
+}
+
 #[test]
 fn van_der_pol_against_an_independent_integration() {
     let f = |y: &[f64]| vec![y[1], (1.0 - y[0] * y[0]) * y[1] - y[0]];

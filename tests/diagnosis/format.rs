@@ -173,12 +173,16 @@ fn a_malformed_hypothesis_is_a_located_error() {
     );
     write(d, "no_params.yaml", "mod: z\nphysics: \"b\"\nset:\n  pot12: {setting: 0.4}\n");
     write(d, "bad_range.yaml", "mod: w\nphysics: \"c\"\ninputs:\n  k: {default: 0, range: [1, 0], neutral: 0}\n");
+    // Two mistakes in one file, told at once.
+    write(d, "both.yaml", "mod: v\ninputs:\n  k: {default: 0, range: [0, 1], neutral: 2}\n");
     let e = Catalogue::load(d).unwrap_err().to_string();
     for expected in [
         "no_neutral.yaml:4:3: run input `k` declares only one of `range` and `neutral`",
         "no_physics.yaml:1:1: a hypothesis needs `physics:`",
         "no_params.yaml:1:1: this mod frees no parameter",
         "bad_range.yaml:4:26: run input `k`: `range` must be [lo, hi] with lo < hi",
+        "both.yaml:3:43: run input `k`: `neutral` 2 lies outside its range [0, 1]",
+        "both.yaml:1:1: a hypothesis needs `physics:`",
     ] {
         assert!(e.contains(expected), "{expected}\n{e}");
     }

@@ -41,11 +41,12 @@ fn check(a: &CheckArgs) -> anyhow::Result<u8> {
     let machine = build_machine(&patch, &a.patch, &dials)?;
     if !a.json {
         outln!(
-            "{}: {} components, {} — ok; one evaluation computes {} blocks (pots and unit inverters folded into gains)",
+            "{}: {} components, {} — ok; one evaluation computes {} block{} (pots and unit inverters folded into gains)",
             describe(&patch),
             machine.component_count(),
             integrators(machine.program().state_count()),
-            machine.program().op_count()
+            machine.program().op_count(),
+            if machine.program().op_count() == 1 { "" } else { "s" }
         );
         if let Some(why) = machine.program().interpreted() {
             outln!("evaluations are interpreted, not compiled to native code: {why} (the same numbers, slower)");

@@ -178,7 +178,14 @@ impl Catalogue {
 fn read_hypothesis(path: &Path) -> Result<Hypothesis, Diagnostics> {
     let m = ModFile::load(path)?;
     let mut diags = Diagnostics::default();
-    let inputs = m.inputs()?;
+    // The inputs' mistakes are collected with the rest (a missing `physics:` too), not alone.
+    let (inputs, read) = match m.inputs() {
+        Ok(inputs) => (inputs, true),
+        Err(d) => {
+            diags.extend(d);
+            (Vec::new(), false)
+        }
+    };
     let mut params = Vec::new();
     for i in &inputs {
         match (i.range, i.neutral) {
@@ -200,7 +207,7 @@ fn read_hypothesis(path: &Path) -> Result<Hypothesis, Diagnostics> {
             (None, None) => {}
         }
     }
-    if params.is_empty() {
+    if read && params.is_empty() {
         diags.push(
             Diagnostic::new(m.location_of("inputs"), "this mod frees no parameter: no run input declares `range` and `neutral`")
                 .help("a hypothesis mod declares its parameter, e.g. `inputs: {c: {default: 0, range: [0, 2e5], neutral: 0}}`"),

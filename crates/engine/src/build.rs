@@ -40,6 +40,11 @@ impl Input {
             };
             return Ok(Input { source: from.to_string(), gain, location: node.location.clone() });
         }
+        if node.as_seq().is_some() {
+            return Err(Diagnostic::new(node.location.clone(), "an input is one wire, not a list").help(
+                "several inputs go under `inputs: [...]`; one is `ID`, `ID*GAIN` (e.g. `pot3*10`) or `{from: ID, gain: GAIN}`",
+            ));
+        }
         let text = node.as_str().ok_or_else(|| bad("not text"))?.trim();
         let mut source = None;
         let mut gain = 1.0;

@@ -255,7 +255,8 @@ fn check_wires(patch: &Patch, built: &[Option<Built>], index: &HashMap<String, u
                 )
                 .component(&c.id);
                 if diags.len() < patchboard_patch::diag::PRINT_LIMIT {
-                    if let Some(s) = closest(&input.source, ids()) {
+                    // Another component: a typo of its own id is rarely meant as a loop.
+                    if let Some(s) = closest(&input.source, ids().filter(|&id| id != c.id)) {
                         d = d.help(format!("did you mean `{s}`?"));
                     }
                 }

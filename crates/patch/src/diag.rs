@@ -166,7 +166,11 @@ pub fn closest<'a>(name: &str, known: impl IntoIterator<Item = &'a str>) -> Opti
     known
         .into_iter()
         .map(|k| (edit_distance(name, k), k))
-        .filter(|(d, k)| *d <= limit && *d < name.chars().count().min(k.chars().count()))
+        .filter(|(d, k)| {
+            let (a, b) = (name.chars().count(), k.chars().count());
+            // Not a name wholly replaced; but one key pressed twice or missed (`Xx` for `X`).
+            *d <= limit && (*d < a.min(b) || (*d == 1 && a.max(b) >= 2))
+        })
         .min_by_key(|(d, k)| (*d, k.len()))
         .map(|(_, k)| k)
 }
@@ -200,6 +204,8 @@ mod tests {
         assert_eq!(closest("theta", known), None);
         assert_eq!(closest("zz", ["A"]), None, "a name wholly replaced is no typo");
         assert_eq!(closest("a33", ["A"]), None);
+        assert_eq!(closest("Xx", ["X", "pk"]), Some("X"), "a key pressed twice");
+        assert_eq!(closest("a", ["b"]), None);
     }
 
     #[test]
