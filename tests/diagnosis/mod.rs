@@ -14,6 +14,7 @@ mod oscillator;
 mod pots;
 mod rig;
 mod servo;
+mod spring;
 mod tanks;
 
 use crate::support::{load, patches};

@@ -20,6 +20,8 @@
 //! The noise a verdict is judged against is then the white estimate when the residual is white,
 //! and otherwise the RMS of the residual that the model's signals do not predict (never less
 //! than the white estimate): slow noise is noise, a residual the model's signals predict is not.
+//! Once the test has found a predictable part, its size is the residual's projection on the
+//! basis (ordinary least squares), so that it and the rest add up to the residual.
 //! Unless the white estimate is well above the whole residual (`FAST`): second differences then
 //! read a signal that moves fast against its sampling, and the noise is at most the residual.
 
@@ -75,6 +77,11 @@ impl Ar {
             }
         }
         best.1
+    }
+
+    /// No persistence: whitening leaves a record as it is.
+    fn white() -> Ar {
+        Ar { coeffs: Vec::new(), innovation: 1.0 }
     }
 
     /// eₜ = xₜ − Σₖ aₖ·xₜ₋ₖ, from sample p on.
@@ -162,14 +169,21 @@ pub fn estimate(white: f64, runs: &[(&[f64], &[Vec<f64>])]) -> NoiseEstimate {
     let found = t.z > PREDICTABLE_Z;
     // Nothing predictable: the whole residual is the noise, as its own AR model has it.
     let noise = if found { noise } else { own };
-    let left: Vec<Vec<f64>> =
-        if found { split(runs, &t.predicted) } else { records.iter().map(|r| r.to_vec()).collect() };
+    // Found, how much the signals predict is the residual's projection on them (ordinary least
+    // squares), so that the two parts add up to it: the prewhitened fit, which the test needs,
+    // matches the residual's fast part and may miss its slow one by more than the residual
+    // itself, leaving a "rest" above the residual to be taken for noise.
+    let predicted = found.then(|| independence(&Ar::white(), runs).map_or(t.predicted, |o| o.predicted));
+    let left: Vec<Vec<f64>> = match &predicted {
+        Some(p) => split(runs, p),
+        None => records.iter().map(|r| r.to_vec()).collect(),
+    };
     let unpredictable = mean_square(&left.iter().map(Vec::as_slice).collect::<Vec<_>>()).sqrt();
     let coloured = !noise.coeffs.is_empty();
     NoiseEstimate {
         order: noise.coeffs.len(),
         ar: noise.coeffs,
-        predictable: if found { mean_square(&[&t.predicted]).sqrt() } else { 0.0 },
+        predictable: predicted.map_or(0.0, |p| mean_square(&[&p]).sqrt()),
         z: t.z,
         source: if coloured { NoiseSource::Coloured } else { white_only.source },
         used: if coloured { unpredictable.max(floor) } else { white_only.used },
@@ -461,6 +475,28 @@ mod tests {
         assert!(e.z > PREDICTABLE_Z, "z = {}", e.z);
         assert!(e.predictable > 0.04, "{e:?}");
         assert!(e.used < 0.6 * e.residual, "{e:?}");
+    }
+
+    /// A model error the basis sees only in part (a dead band's kink through a lag the basis
+    /// lacks) over white noise: the parts the estimate reports add up to the residual, and the
+    /// noise it judges by is no more than the residual less what the signals predict. (Split
+    /// by the prewhitened fit, the second case read a predictable part of 0.065 in a residual
+    /// of 0.050, and 0.040 of noise where the noise was 0.01.)
+    #[test]
+    fn what_the_signals_predict_and_the_rest_add_up_to_the_residual() {
+        let n = 6_000;
+        let y = signal(n);
+        let white = gaussian(n, 8);
+        for (gain, tau) in [(0.04, 40.0), (0.1, 5.0), (0.1, 150.0), (0.3, 3000.0)] {
+            let kink: Vec<f64> = y.iter().map(|v| (v.abs() - 0.3).max(0.0) * v.signum()).collect();
+            let err = lagged(&kink, tau);
+            let r: Vec<f64> = (0..n).map(|t| gain * err[t] / 0.4 + 0.01 * white[t]).collect();
+            let e = estimate(0.01, &[(&r, &basis(&y))]);
+            assert!(e.z > PREDICTABLE_Z && e.source == NoiseSource::Coloured, "τ = {tau}: {e:?}");
+            let parts = (e.predictable.powi(2) + e.used.powi(2)).sqrt();
+            assert!(e.predictable <= e.residual && e.used <= e.residual, "τ = {tau}: {e:?}");
+            assert!((parts - e.residual).abs() < 0.01 * e.residual, "τ = {tau}: {parts} of {e:?}");
+        }
     }
 
     #[test]

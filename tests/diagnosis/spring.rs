@@ -1,0 +1,50 @@
+//! A second-order system the diagnosis was never tuned on, patched from its physical units as
+//! docs/scaling.md does it (`examples/textbook/spring-mass-damper-si.yaml`), with a catalogue
+//! of its own (`examples/textbook/spring/hypotheses/`): an effect in the catalogue is named at
+//! its value; a spring with play, which the catalogue cannot express, is no plain finding.
+
+use super::run_on;
+use crate::support::{load, root};
+use patchboard_diagnose::{synth, Diagnosis, Drift, Manifest, Nuisances, Offsets, SynthOptions, Verdict};
+use std::path::PathBuf;
+
+fn patch() -> PathBuf {
+    root().join("examples/textbook/spring-mass-damper-si.yaml")
+}
+
+/// Four runs of force steps with `mods` hidden (set as `sets`), 1 % noise, diagnosed against
+/// the patch as written with the spring's catalogue, offsets and drifts left out.
+fn diagnosed(mods: &[PathBuf], sets: &[(&str, &str)], seed: u64) -> Diagnosis {
+    let manifest = Manifest::load(&root().join("examples/textbook/spring/runs.yaml")).unwrap_or_else(|d| panic!("{d}"));
+    let sets: Vec<(String, String)> = sets.iter().map(|(k, v)| (k.to_string(), v.to_string())).collect();
+    let hidden = load(&patch(), mods, &sets);
+    let set = synth(&hidden, &manifest, &SynthOptions { noise: 0.01, seed, ..SynthOptions::default() }).expect("synth");
+    let nuisances = Nuisances { offsets: Offsets::None, drift: Drift::Off };
+    run_on(&load(&patch(), &[], &[]), &set, &root().join("examples/textbook/spring/hypotheses"), nuisances)
+}
+
+#[test]
+fn dry_friction_in_the_catalogue_is_named_at_its_value() {
+    let d = diagnosed(&[root().join("examples/textbook/spring/hypotheses/coulomb.yaml")], &[("f_c", "0.25")], 11);
+    assert_eq!(d.verdict, Verdict::Discrepancy);
+    assert_eq!(super::causes(&d), ["coulomb"]);
+    let (lo, hi) = d.causes[0].intervals[0];
+    assert!(lo < 0.25 && 0.25 < hi && hi - lo < 0.01, "F_c {} ({lo} … {hi})", d.causes[0].values[0]);
+    assert!(d.partial.is_none(), "{:?}", d.partial);
+}
+
+/// The play leaves a residual the model's signals predict (z far beyond 3.09): whatever the
+/// catalogue fits in its place, the verdict says the fit is partial, or that nothing explains
+/// it, and the noise it is judged against is the residual less what those signals predict —
+/// the two parts add up to the residual, never more (they once read 5.1 % predictable in a
+/// residual of 4.1 %, and 4.8 % of noise where the noise was 1 %).
+#[test]
+fn a_spring_with_play_outside_the_catalogue_is_no_plain_finding() {
+    let d = diagnosed(&[root().join("tests/data/spring/spring_gap.yaml")], &[], 13);
+    assert!(d.verdict == Verdict::Unexplained || d.partial.is_some(), "{:?}: {:?}", d.verdict, super::causes(&d));
+    for (pen, n) in &d.noise_estimates {
+        assert!(n.z > patchboard_diagnose::colour::PREDICTABLE_Z, "{pen}: {n:?}");
+        let parts = n.predictable.hypot(n.used);
+        assert!((parts - n.residual).abs() < 0.01 * n.residual && n.used < n.residual, "{pen}: {n:?}");
+    }
+}
