@@ -48,3 +48,15 @@ fn a_spring_with_play_outside_the_catalogue_is_no_plain_finding() {
         assert!((parts - n.residual).abs() < 0.01 * n.residual && n.used < n.residual, "{pen}: {n:?}");
     }
 }
+
+/// The spring 20 % stiffer than the patch says (k = 60 N/m: pk's 0.625 should read 0.75). The
+/// frequency moves with pk, so the misfit waves along its dial and the screen's linear step
+/// lands in the valley nearest the setting (0.67); pk's dial is scanned, and found at 0.75.
+#[test]
+fn a_stiffer_spring_is_pot_pk_at_its_true_setting() {
+    let d = diagnosed(&[], &[("k", "60")], 42);
+    assert_eq!(d.verdict, Verdict::Discrepancy, "{:?}", super::causes(&d));
+    let f = &d.causes[0];
+    assert_eq!(f.hypothesis.id, "pot_pk");
+    assert!((f.values[0] - 0.75).abs() < 0.002, "pk {} ({:?})", f.values[0], f.intervals[0]);
+}

@@ -171,8 +171,7 @@ impl Search<'_> {
         }
         let this = &*self;
         // The screen's linear picture holds when the strongest pot's step buys within 30 % of
-        // what it predicts: then a pot is tried where its step lands, and its dial is not
-        // scanned.
+        // what it predicts: then pots mis-set together are tried where their joint step lands.
         let linear = screened.singles.first().is_some_and(|s| {
             let h = Hypothesis::pot(&s.pot, s.setting).among(dials);
             let at = this.model_of(&[Arc::new(h)]).and_then(|m| finish(&m, ctx, &[s.wanted], None));
@@ -180,19 +179,19 @@ impl Search<'_> {
         });
         let scan_at = |h: &Arc<Hypothesis>| -> Result<Single, SimError> {
             let m = this.model_of(std::slice::from_ref(h))?;
-            // Otherwise a pot is scanned and also tried where the screen's step lands; a
-            // modification also where its own linearised step from neutral lands (a small
-            // effect falls between the grid's points).
+            // A pot is scanned and also tried where the screen's step lands; a modification
+            // also where its own linearised step from neutral lands (a small effect falls
+            // between the grid's points).
             let w: Option<Vec<f64>> = match wanted.get(&h.id) {
                 Some(w) => Some(w.iter().zip(&h.params).map(|(w, p)| w.clamp(p.lo, p.hi)).collect()),
                 None if matches!(h.effect, Effect::Mod(_)) => linear_point(&m, ctx, &baseline.r),
                 None => None,
             };
-            let f = match &w {
-                Some(w) if linear && matches!(h.effect, Effect::Pots(_)) => finish(&m, ctx, w, None)?,
-                _ => scan_only(&m, ctx, w.as_deref())?,
-            };
-            Ok((Arc::clone(h), f, m))
+            // A pot is scanned even where the screen's linear picture holds: a pot that moves a
+            // resonance makes the misfit wave along its dial, and the screen's step lands in the
+            // valley nearest the setting, not in the deepest (pk of a mass on a spring 20 % high:
+            // the step led to 0.67 of a true 0.75, a grid point).
+            Ok((Arc::clone(h), scan_only(&m, ctx, w.as_deref())?, m))
         };
         let mut scanned: Vec<Result<Single, SimError>> = hypotheses.par_iter().map(scan_at).collect();
         // Pots mis-set together, when the screen's linear picture holds.
