@@ -60,3 +60,25 @@ fn a_stiffer_spring_is_pot_pk_at_its_true_setting() {
     assert_eq!(f.hypothesis.id, "pot_pk");
     assert!((f.values[0] - 0.75).abs() < 0.002, "pk {} ({:?})", f.values[0], f.intervals[0]);
 }
+
+/// Quadratic damping and a force sensor 10 % low, hidden together. A group of pots (pf, and pc
+/// at its dial) mimics the sensor and ranks first; grown from it, the explanation named the
+/// group beside the damping. Grown from the best modification as well, and the better by BIC
+/// kept, it names the two effects at their values.
+#[test]
+fn two_effects_hidden_together_are_named_not_a_group_of_pots() {
+    let h = root().join("examples/textbook/spring/hypotheses");
+    let d = diagnosed(
+        &[h.join("quadratic_damping.yaml"), h.join("force_gain.yaml")],
+        &[("c2", "0.6"), ("f_gain", "0.9")],
+        17,
+    );
+    let mut named = super::causes(&d);
+    named.sort();
+    assert_eq!(named, ["force_gain", "quadratic_damping"], "{:?}", d.verdict);
+    for (id, truth) in [("quadratic_damping", 0.6), ("force_gain", 0.9)] {
+        let f = d.causes.iter().find(|f| f.hypothesis.id == id).unwrap();
+        let (lo, hi) = f.intervals[0];
+        assert!(lo < truth && truth < hi, "{id}: {} ({lo} … {hi})", f.values[0]);
+    }
+}

@@ -88,7 +88,7 @@ pub fn diagnose(base: &Patch, set: &RecordingSet, opts: &Options) -> Result<Diag
     };
     let e = w.explore(ctx)?;
     let x = w.first(&e);
-    let x = w.grow(ctx, &e.ranked, x)?;
+    let x = w.grown(ctx, &e, x)?;
     w.cost("effects added jointly");
     let drifts = match given.drift {
         Drift::Auto => drift_readings(&w, ctx, &x, plain)?,
@@ -160,10 +160,10 @@ fn regrow(w: &mut Search, other: Context, e: &Explored, xo: Explanation) -> Resu
         a.chosen.len() == b.chosen.len() && a.chosen.iter().zip(&b.chosen).all(|(p, q)| p.id == q.id)
     };
     if xo.chosen.is_empty() || same(&xo, &fresh) {
-        return w.grow(other, &e.ranked, fresh);
+        return w.grown(other, e, fresh);
     }
     let a = w.grow(other, &e.ranked, xo)?;
-    let b = w.grow(other, &e.ranked, fresh)?;
+    let b = w.grown(other, e, fresh)?;
     Ok(if b.fit.bic < a.fit.bic { b } else { a })
 }
 

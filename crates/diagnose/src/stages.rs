@@ -293,6 +293,28 @@ impl Search<'_> {
         }
     }
 
+    /// The explanation `x` grown from the ranking's best and, where that best is a group of pots,
+    /// also grown from the best modification that pays: a group may stand in for two physical
+    /// effects together (friction and a hardening spring each move the dials a little), and
+    /// growth from it never reaches them. The better by BIC is kept.
+    pub fn grown(&mut self, ctx: Context, e: &Explored, x: Explanation) -> Result<Explanation, SimError> {
+        let x = self.grow(ctx, &e.ranked, x)?;
+        let group = |h: &Hypothesis| matches!(&h.effect, Effect::Pots(p) if p.len() > 1);
+        if !x.chosen.first().is_some_and(|h| group(h)) {
+            return Ok(x);
+        }
+        let threshold = self.opts.threshold;
+        let effect = e.ranked.iter().find(|r| {
+            matches!(r.hypothesis.effect, Effect::Mod(_))
+                && r.delta_bic < -threshold
+                && distinct_from_absent(&[Arc::clone(&r.hypothesis)], &r.fit)
+        });
+        let Some(r) = effect else { return Ok(x) };
+        let start = Explanation { chosen: vec![Arc::clone(&r.hypothesis)], fit: r.fit.clone(), model: None };
+        let other = self.grow(ctx, &e.ranked, start)?;
+        Ok(if other.fit.bic < x.fit.bic { other } else { x })
+    }
+
     /// Adds the effect that pays most while one pays. Every remaining hypothesis is first
     /// scored at the present explanation (one simulation each: its sensitivity there predicts,
     /// by a Gauss–Newton step, how much it would buy — an effect that explains little alone
