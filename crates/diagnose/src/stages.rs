@@ -179,18 +179,16 @@ impl Search<'_> {
         });
         let scan_at = |h: &Arc<Hypothesis>| -> Result<Single, SimError> {
             let m = this.model_of(std::slice::from_ref(h))?;
-            // A pot is scanned and also tried where the screen's step lands; a modification
-            // also where its own linearised step from neutral lands (a small effect falls
-            // between the grid's points).
+            // Every hypothesis is scanned, a pot also where the screen's step lands (even where
+            // the linear picture holds: a pot that moves a resonance makes the misfit wave along
+            // its dial, and the step lands in the valley nearest the setting — pk of a mass on a
+            // spring 20 % high: 0.67 of a true 0.75, a grid point), a modification also where
+            // its own linearised step from neutral lands (a small effect falls between points).
             let w: Option<Vec<f64>> = match wanted.get(&h.id) {
                 Some(w) => Some(w.iter().zip(&h.params).map(|(w, p)| w.clamp(p.lo, p.hi)).collect()),
                 None if matches!(h.effect, Effect::Mod(_)) => linear_point(&m, ctx, &baseline.r),
                 None => None,
             };
-            // A pot is scanned even where the screen's linear picture holds: a pot that moves a
-            // resonance makes the misfit wave along its dial, and the screen's step lands in the
-            // valley nearest the setting, not in the deepest (pk of a mass on a spring 20 % high:
-            // the step led to 0.67 of a true 0.75, a grid point).
             Ok((Arc::clone(h), scan_only(&m, ctx, w.as_deref())?, m))
         };
         let mut scanned: Vec<Result<Single, SimError>> = hypotheses.par_iter().map(scan_at).collect();
@@ -299,8 +297,7 @@ impl Search<'_> {
     /// growth from it never reaches them. The better by BIC is kept.
     pub fn grown(&mut self, ctx: Context, e: &Explored, x: Explanation) -> Result<Explanation, SimError> {
         let x = self.grow(ctx, &e.ranked, x)?;
-        let group = |h: &Hypothesis| matches!(&h.effect, Effect::Pots(p) if p.len() > 1);
-        if !x.chosen.first().is_some_and(|h| group(h)) {
+        if !x.chosen.first().is_some_and(|h| matches!(&h.effect, Effect::Pots(p) if p.len() > 1)) {
             return Ok(x);
         }
         let threshold = self.opts.threshold;
