@@ -15,11 +15,16 @@ fn patch() -> PathBuf {
 /// Four runs of force steps with `mods` hidden (set as `sets`), 1 % noise, diagnosed against
 /// the patch as written with the spring's catalogue, offsets and drifts left out.
 fn diagnosed(mods: &[PathBuf], sets: &[(&str, &str)], seed: u64) -> Diagnosis {
+    let rig = SynthOptions { noise: 0.01, seed, ..SynthOptions::default() };
+    diagnosed_on(mods, sets, &rig, Nuisances { offsets: Offsets::None, drift: Drift::Off })
+}
+
+/// The same runs recorded by the rig `rig`, diagnosed under `nuisances`.
+fn diagnosed_on(mods: &[PathBuf], sets: &[(&str, &str)], rig: &SynthOptions, nuisances: Nuisances) -> Diagnosis {
     let manifest = Manifest::load(&root().join("examples/textbook/spring/runs.yaml")).unwrap_or_else(|d| panic!("{d}"));
     let sets: Vec<(String, String)> = sets.iter().map(|(k, v)| (k.to_string(), v.to_string())).collect();
     let hidden = load(&patch(), mods, &sets);
-    let set = synth(&hidden, &manifest, &SynthOptions { noise: 0.01, seed, ..SynthOptions::default() }).expect("synth");
-    let nuisances = Nuisances { offsets: Offsets::None, drift: Drift::Off };
+    let set = synth(&hidden, &manifest, rig).expect("synth");
     run_on(&load(&patch(), &[], &[]), &set, &root().join("examples/textbook/spring/hypotheses"), nuisances)
 }
 
@@ -80,5 +85,31 @@ fn two_effects_hidden_together_are_named_not_a_group_of_pots() {
         let f = d.causes.iter().find(|f| f.hypothesis.id == id).unwrap();
         let (lo, hi) = f.intervals[0];
         assert!(lo < truth && truth < hi, "{id}: {} ({lo} … {hi})", f.values[0]);
+    }
+}
+
+/// Dry friction and a hardening spring hidden together, recorded by a rig that re-zeroes its
+/// transducers between runs and quantises to 12 bits, its nuisances left to the diagnosis. A
+/// group of three pots (damping, force, stiffness) ranks first; adding the friction to it and
+/// the spring put the group's pots back at their dials, and the trial was refused as
+/// indistinct from its absence: the verdict named the spring (k₃ 57.1) beside the group (pc 80 %
+/// high). The pots at their dials now leave the group (seed 5), and a pot the group leaves
+/// behind that no longer pays goes too (seed 7: pk 0.1 % low, k₃ 60.6, once that was kept).
+#[test]
+fn a_group_of_pots_the_true_effects_leave_at_their_dials_gives_way_to_them() {
+    let h = root().join("examples/textbook/spring/hypotheses");
+    let mods = [h.join("coulomb.yaml"), h.join("cubic_spring.yaml")];
+    let auto = Nuisances { offsets: Offsets::Auto, drift: Drift::Auto };
+    for seed in [5, 7] {
+        let spread = [("x", 0.02), ("v", 0.02)].map(|(c, sd)| (c.to_string(), sd)).into();
+        let rig = SynthOptions { noise: 0.01, offset_spread: spread, bits: Some(12), seed, ..SynthOptions::default() };
+        let d = diagnosed_on(&mods, &[("f_c", "0.25"), ("k3", "60")], &rig, auto);
+        let mut named = super::causes(&d);
+        named.sort();
+        assert_eq!(named, ["coulomb", "cubic_spring"], "seed {seed}: {:?}", d.verdict);
+        for (id, truth) in [("coulomb", 0.25), ("cubic_spring", 60.0)] {
+            let value = d.causes.iter().find(|f| f.hypothesis.id == id).unwrap().values[0];
+            assert!((value / truth - 1.0).abs() < 0.01, "seed {seed}: {id} {value}");
+        }
     }
 }

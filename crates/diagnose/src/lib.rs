@@ -50,6 +50,7 @@ mod rivals;
 pub mod screen;
 pub mod segments;
 pub mod select;
+mod grow;
 mod stages;
 pub mod symptoms;
 pub mod synth;

@@ -153,7 +153,8 @@ fn drift_readings(w: &Search, ctx: Context, x: &Explanation, plain: Drift) -> Re
 }
 
 /// Under the better reading of the rig, the explanation grown again: from the ranking's best
-/// under it, and from what was refitted when that is another (the better of the two by BIC).
+/// under it, and from what was refitted when that is another (the better of the two:
+/// `Search::better`).
 fn regrow(w: &mut Search, other: Context, e: &Explored, xo: Explanation) -> Result<Explanation, SimError> {
     let fresh = w.first(e);
     let same = |a: &Explanation, b: &Explanation| {
@@ -164,7 +165,7 @@ fn regrow(w: &mut Search, other: Context, e: &Explored, xo: Explanation) -> Resu
     }
     let a = w.grow(other, &e.ranked, xo)?;
     let b = w.grown(other, e, fresh)?;
-    Ok(if b.fit.bic < a.fit.bic { b } else { a })
+    Ok(w.better(a, b))
 }
 
 /// Every run of the set predicted by the patch as it is (calibrated, when it declares a

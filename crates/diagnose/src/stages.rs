@@ -11,7 +11,6 @@ use crate::model::{Model, ModelOptions, SimError};
 use crate::nuisance::Context;
 use crate::recordings::RecordingSet;
 use crate::screen::{delta_bic, screen, Screen};
-use nalgebra::DMatrix;
 use patchboard_patch::Patch;
 use rayon::prelude::*;
 use std::collections::BTreeMap;
@@ -19,7 +18,7 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Arc;
 
 /// A hypothesis with its fit and its model.
-type Single = (Arc<Hypothesis>, Fit, Model);
+pub(crate) type Single = (Arc<Hypothesis>, Fit, Model);
 
 /// The search for an explanation: what every stage shares (the patch, the set, the options,
 /// the base model, the noise, the costs so far).
@@ -57,7 +56,7 @@ pub(crate) struct Explored {
 
 /// Whether every parameter's interval excludes the value at which its effect vanishes: an
 /// effect indistinguishable from absent is not a cause.
-fn distinct_from_absent(hs: &[Arc<Hypothesis>], fit: &Fit) -> bool {
+pub(crate) fn distinct_from_absent(hs: &[Arc<Hypothesis>], fit: &Fit) -> bool {
     let params = hs.iter().flat_map(|h| h.params.iter());
     params
         .zip(&fit.intervals)
@@ -274,171 +273,6 @@ impl Search<'_> {
             .collect()
     }
 
-    /// The explanation to grow from: the best single that pays and is distinct from absent, or
-    /// that predicts the validation runs better by the practical margin.
-    /// (Its model is built again when needed: the simulations are shared, not the model.)
-    pub fn first(&self, e: &Explored) -> Explanation {
-        let i = e.ranked.iter().position(|r| {
-            distinct_from_absent(&[Arc::clone(&r.hypothesis)], &r.fit) || self.validated(r.holdout, e.out_of_sample)
-        });
-        match i {
-            Some(i) if e.ranked[i].delta_bic < -self.opts.threshold => Explanation {
-                chosen: vec![Arc::clone(&e.ranked[i].hypothesis)],
-                fit: e.ranked[i].fit.clone(),
-                model: None,
-            },
-            _ => Explanation { chosen: Vec::new(), fit: e.baseline.clone(), model: None },
-        }
-    }
-
-    /// The explanation `x` grown from the ranking's best and, where that best is a group of pots,
-    /// also grown from the best modification that pays: a group may stand in for two physical
-    /// effects together (friction and a hardening spring each move the dials a little), and
-    /// growth from it never reaches them. The better by BIC is kept.
-    pub fn grown(&mut self, ctx: Context, e: &Explored, x: Explanation) -> Result<Explanation, SimError> {
-        let x = self.grow(ctx, &e.ranked, x)?;
-        if !x.chosen.first().is_some_and(|h| matches!(&h.effect, Effect::Pots(p) if p.len() > 1)) {
-            return Ok(x);
-        }
-        let threshold = self.opts.threshold;
-        let effect = e.ranked.iter().find(|r| {
-            matches!(r.hypothesis.effect, Effect::Mod(_))
-                && r.delta_bic < -threshold
-                && distinct_from_absent(&[Arc::clone(&r.hypothesis)], &r.fit)
-        });
-        let Some(r) = effect else { return Ok(x) };
-        let start = Explanation { chosen: vec![Arc::clone(&r.hypothesis)], fit: r.fit.clone(), model: None };
-        let other = self.grow(ctx, &e.ranked, start)?;
-        Ok(if other.fit.bic < x.fit.bic { other } else { x })
-    }
-
-    /// Adds the effect that pays most while one pays. Every remaining hypothesis is first
-    /// scored at the present explanation (one simulation each: its sensitivity there predicts,
-    /// by a Gauss–Newton step, how much it would buy — an effect that explains little alone
-    /// may pay once the larger is accounted for); the best few are then fitted jointly.
-    pub fn grow(&mut self, ctx: Context, ranked: &[Ranked], mut x: Explanation) -> Result<Explanation, SimError> {
-        while !x.chosen.is_empty() && x.chosen.len() < self.opts.strategy.max_effects {
-            let this = &*self;
-            let rest: Vec<&Ranked> =
-                ranked.iter().filter(|r| !x.chosen.iter().any(|c| c.id == r.hypothesis.id)).collect();
-            let mut scored: Vec<(f64, Arc<Hypothesis>, Model, Vec<f64>)> = rest
-                .par_iter()
-                .filter_map(|c| {
-                    let mut hs = x.chosen.clone();
-                    hs.push(Arc::clone(&c.hypothesis));
-                    let m = this.model_of(&hs).ok()?;
-                    let (drop, start) = score(&m, ctx, &x.fit, &c.hypothesis)?;
-                    Some((drop, Arc::clone(&c.hypothesis), m, start))
-                })
-                .collect();
-            scored.sort_by(|a, b| b.0.total_cmp(&a.0));
-            // Only a candidate its score says could pay (half the threshold: the score is a
-            // linear guess) is fitted; when none could, the explanation is complete.
-            let threshold = self.opts.threshold;
-            scored.retain(|(drop, h, _, _)| delta_bic(&x.fit, *drop, h.params.len()) + h.prior < -threshold / 2.0);
-            scored.truncate(self.opts.strategy.greedy);
-            if scored.is_empty() {
-                break;
-            }
-            let trials: Vec<Result<Single, SimError>> =
-                scored.into_par_iter().map(|(_, h, m, start)| Ok((h, fit(&m, ctx, Some(&start), 4)?, m))).collect();
-            self.tick("combinations");
-            let now = match &x.model {
-                Some(m) => self.out_of_sample(m, &x.fit, ctx),
-                None => self.out_of_sample(&self.model_of(&x.chosen)?, &x.fit, ctx),
-            };
-            let best = self
-                .keep(trials)
-                .into_iter()
-                .filter(|(_, f, m)| {
-                    distinct_from_absent(&m.hypotheses, f)
-                        || self.validated(self.out_of_sample(m, f, ctx).unwrap_or(f64::NAN), now)
-                })
-                .min_by(|a, b| a.1.bic.total_cmp(&b.1.bic));
-            match best {
-                Some((h, f, m)) if f.bic < x.fit.bic - self.opts.threshold => {
-                    x.chosen.push(h);
-                    x.fit = f;
-                    x.model = Some(m);
-                }
-                _ => break,
-            }
-        }
-        Ok(x)
-    }
-
-    /// Refits an explanation under other nuisances (from where it stands), and drops any
-    /// effect that no longer pays or can no longer be told from absent.
-    pub fn refit(&mut self, ctx: Context, mut x: Explanation) -> Result<Explanation, SimError> {
-        if x.chosen.is_empty() {
-            x.fit = self.baseline_fit(ctx)?;
-            return Ok(x);
-        }
-        let m = match x.model.take() {
-            Some(m) => m,
-            None => self.model_of(&x.chosen)?,
-        };
-        x.fit = fit(&m, ctx, Some(&x.fit.values), 4)?;
-        // An explanation the validation runs support stands as it is.
-        if !ctx.validation.is_empty() {
-            let base = self.out_of_sample(&self.base_model, &self.baseline_fit(ctx)?, ctx);
-            if self.validated(self.out_of_sample(&m, &x.fit, ctx).unwrap_or(f64::NAN), base) {
-                x.model = Some(m);
-                return Ok(x);
-            }
-        }
-        x.model = Some(m);
-        while !distinct_from_absent(&x.chosen, &x.fit) {
-            // The first effect with a parameter whose interval reaches its neutral value goes —
-            // or, for pots freed together, that pot leaves the group — and the rest is refitted.
-            let mut k = 0;
-            let mut weak = None;
-            for (i, h) in x.chosen.iter().enumerate() {
-                let n = h.params.len();
-                let members: Vec<bool> = h
-                    .params
-                    .iter()
-                    .zip(&x.fit.intervals[k..k + n])
-                    .map(|(p, (lo, hi))| !(lo.is_finite() && hi.is_finite()) || (*lo <= p.neutral && p.neutral <= *hi))
-                    .collect();
-                if members.iter().any(|w| *w) {
-                    weak = Some((i, k, members));
-                    break;
-                }
-                k += n;
-            }
-            let Some((i, k, members)) = weak else { break };
-            let h = Arc::clone(&x.chosen[i]);
-            let strong: Vec<usize> = (0..members.len()).filter(|&a| !members[a]).collect();
-            let mut start = x.fit.values.clone();
-            match &h.effect {
-                Effect::Pots(_) if !strong.is_empty() => {
-                    let pots: Vec<(&str, f64)> =
-                        strong.iter().map(|&a| (h.params[a].input.as_str(), h.params[a].neutral)).collect();
-                    x.chosen[i] =
-                        Arc::new(Hypothesis::pots(&pots).among(self.base_model.machine().pot_settings().len()));
-                    let kept: Vec<f64> = strong.iter().map(|&a| start[k + a]).collect();
-                    start.splice(k..k + members.len(), kept);
-                }
-                _ if x.chosen.len() > 1 => {
-                    x.chosen.remove(i);
-                    start.drain(k..k + members.len());
-                }
-                _ => {
-                    // The only effect is indistinct from its absence: the patch as it is.
-                    x.chosen.clear();
-                    x.model = None;
-                    x.fit = self.baseline_fit(ctx)?;
-                    break;
-                }
-            }
-            let m = self.model_of(&x.chosen)?;
-            x.fit = fit(&m, ctx, Some(&start), 4)?;
-            x.model = Some(m);
-        }
-        Ok(x)
-    }
-
     /// The ranking again under other nuisances: every single scored where it was fitted, the
     /// best few refitted from there.
     pub fn rescore(&mut self, ctx: Context, mut e: Explored) -> Result<Explored, SimError> {
@@ -482,36 +316,4 @@ impl Search<'_> {
         self.cost("the ranking scored again under that reading");
         Ok(e)
     }
-}
-
-/// The score of hypothesis `h` added to the model `m` (whose other parameters are `current`'s):
-/// the fall of the sum of squares one Gauss–Newton step from `h`'s neutral value predicts,
-/// and where that step lands. One simulation per parameter of `h` (none for a lag).
-fn score(m: &Model, ctx: Context, current: &Fit, h: &Hypothesis) -> Option<(f64, Vec<f64>)> {
-    // The chosen effects' values, the new one's at neutral, then the calibration's.
-    let first = m.hypothesis_params() - h.params.len();
-    let mut v0 = current.values[..first.min(current.values.len())].to_vec();
-    v0.extend(h.params.iter().map(|p| p.neutral));
-    v0.extend(current.values.iter().skip(first));
-    let r0 = &current.r;
-    let mut jac = DMatrix::zeros(r0.len(), h.params.len());
-    for (j, p) in h.params.iter().enumerate() {
-        let step = 0.01 * (p.hi - p.lo);
-        let delta = if p.neutral + step <= p.hi { step } else { -step };
-        let mut v = v0.clone();
-        v[first + j] += delta;
-        let r = m.residuals(ctx, &v).ok()?;
-        if r.len() != r0.len() {
-            return None;
-        }
-        jac.set_column(j, &((r - r0) / delta));
-    }
-    let jtr = jac.transpose() * r0;
-    let inv = (jac.transpose() * &jac).try_inverse()?;
-    let step = -(&inv * &jtr);
-    let drop = jtr.dot(&(inv * &jtr));
-    for (j, p) in h.params.iter().enumerate() {
-        v0[first + j] = (p.neutral + step[j]).clamp(p.lo, p.hi);
-    }
-    drop.is_finite().then_some((drop, v0))
 }
