@@ -64,6 +64,11 @@ fn a_stiffer_spring_is_pot_pk_at_its_true_setting() {
     let f = &d.causes[0];
     assert_eq!(f.hypothesis.id, "pot_pk");
     assert!((f.values[0] - 0.75).abs() < 0.002, "pk {} ({:?})", f.values[0], f.intervals[0]);
+    // A group that frees pk and leaves its other pots at their dials is the same change, and
+    // is said so: no reason for the dial's error, as a physical effect on it would be.
+    assert!(!f.same_groups.is_empty() && f.same_groups == f.same_dials, "{:?} {:?}", f.same_dials, f.same_groups);
+    let text = patchboard_diagnose::report::verdict_text(&d, &load(&patch(), &[], &[]));
+    assert!(text.contains("the same change") && !text.contains("a reason the dials are off"), "{text}");
 }
 
 /// Quadratic damping and a force sensor 10 % low, hidden together. A group of pots (pf, and pc

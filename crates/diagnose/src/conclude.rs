@@ -85,6 +85,7 @@ impl Search<'_> {
                 share: (before * before - after * after).max(0.0).sqrt() / sigma,
                 holdout: ho.clone(),
                 same_dials: Vec::new(),
+                same_groups: Vec::new(),
             });
             offset += n;
             before = after;
@@ -170,7 +171,7 @@ impl Search<'_> {
             findings.into_iter().partition(|f| f.share >= self.opts.minor);
         // The leading effect's rivals on the same dials are the same change (`rivals.rs`).
         if let Some(lead) = if causes.is_empty() { minor.first_mut() } else { causes.first_mut() } {
-            lead.same_dials = self.same_dials(&e, &x, lead)?;
+            (lead.same_dials, lead.same_groups) = self.same_dials(&e, &x, lead)?;
         }
         let (mut ambiguous_with, experiment) = match causes.first().or(minor.first()) {
             Some(first) => self.ties(ctx, &mut e, &x, first, evidence, sigma)?,

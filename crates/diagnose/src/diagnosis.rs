@@ -162,6 +162,9 @@ pub struct Finding {
     /// another effect on them that fits as well): the same change on the machine, so no
     /// ambiguity to resolve.
     pub same_dials: Vec<String>,
+    /// Of those, the groups of pots: they free these dials and others that stay at their
+    /// settings.
+    pub same_groups: Vec<String>,
 }
 
 impl Finding {

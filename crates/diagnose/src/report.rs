@@ -76,18 +76,40 @@ pub fn finding_body(f: &Finding, patch: &Patch) -> String {
     s
 }
 
-/// What the rivals on the same dials mean, for a physical effect or for pots freed.
+/// What the rivals on the same dials mean, for a physical effect or for pots freed: for pots,
+/// a group that frees them and others it leaves at their settings is the same change; an
+/// effect that moves them alike is a reason they are off.
 fn same_dials_text(f: &Finding) -> String {
     if f.same_dials.is_empty() {
         return String::new();
     }
     let dials: Vec<&str> = f.pots.iter().map(|(id, _, _)| id.as_str()).collect();
+    let verb = |ids: &[&String], v: &str| format!("{}{}", v, if ids.len() == 1 { "s" } else { "" });
     match f.hypothesis.effect {
-        Effect::Pots(_) => format!(
-            "; {} move{} these dials to the same place: a reason the dials are off, which the recordings cannot tell from a mis-set dial",
-            f.same_dials.join(", "),
-            if f.same_dials.len() == 1 { "s" } else { "" }
-        ),
+        Effect::Pots(_) => {
+            let (groups, effects): (Vec<&String>, Vec<&String>) =
+                f.same_dials.iter().partition(|id| f.same_groups.contains(id));
+            let mut s = String::new();
+            if !groups.is_empty() {
+                let ids: Vec<&str> = groups.iter().map(|g| g.as_str()).collect();
+                let _ = write!(
+                    s,
+                    "; {} {} these dials and others it leaves at their settings: the same change",
+                    ids.join(", "),
+                    verb(&groups, "free")
+                );
+            }
+            if !effects.is_empty() {
+                let ids: Vec<&str> = effects.iter().map(|g| g.as_str()).collect();
+                let _ = write!(
+                    s,
+                    "; {} {} these dials to the same place: a reason the dials are off, which the recordings cannot tell from a mis-set dial",
+                    ids.join(", "),
+                    verb(&effects, "move")
+                );
+            }
+            s
+        }
         _ => format!(
             "; on the machine that is the change resetting {} alone would make ({}), so the recordings cannot tell it from a dial set wrong: the physics is a reason for the dial's error",
             dials.join(", "),
@@ -247,6 +269,7 @@ fn finding_json(f: &Finding) -> Value {
         "pots": f.pots.iter().map(|(id, a, b)| json!({"pot": id, "set": a, "fitted": b})).collect::<Vec<_>>(),
         "alike": f.alike,
         "same_dials": f.same_dials,
+        "same_groups": f.same_groups,
     })
 }
 

@@ -16,14 +16,20 @@ impl Search<'_> {
     /// The hypotheses of the ranking that move the very dials `lead` moves, to where it moves
     /// them: pots freed that land within 2 % of its dials, whatever their score (they pay for
     /// the search through the pots); another effect on the same pots only when it fits as well.
-    pub(crate) fn same_dials(&self, e: &Explored, x: &Explanation, lead: &Finding) -> Result<Vec<String>, SimError> {
+    /// Then, of those, the groups of pots.
+    pub(crate) fn same_dials(
+        &self,
+        e: &Explored,
+        x: &Explanation,
+        lead: &Finding,
+    ) -> Result<(Vec<String>, Vec<String>), SimError> {
         let mut dials: Vec<&str> = lead.pots.iter().map(|(id, _, _)| id.as_str()).collect();
         dials.sort_unstable();
         if dials.is_empty() {
-            return Ok(Vec::new());
+            return Ok(Default::default());
         }
         let best = e.ranked.iter().find(|r| r.hypothesis.id == lead.hypothesis.id).map_or(f64::INFINITY, |r| r.fit.bic);
-        let mut same = Vec::new();
+        let (mut same, mut groups) = (Vec::new(), Vec::new());
         for r in &e.ranked {
             if x.chosen.iter().any(|c| c.id == r.hypothesis.id) || r.hypothesis.id == lead.hypothesis.id {
                 continue;
@@ -63,8 +69,11 @@ impl Search<'_> {
             theirs.sort_unstable();
             if theirs == dials {
                 same.push(r.hypothesis.id.clone());
+                if matches!(r.hypothesis.effect, Effect::Pots(_)) {
+                    groups.push(r.hypothesis.id.clone());
+                }
             }
         }
-        Ok(same)
+        Ok((same, groups))
     }
 }
