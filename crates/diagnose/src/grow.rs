@@ -94,7 +94,12 @@ impl Search<'_> {
 
     /// The hypotheses not yet in `x` whose score there says they could pay (half the threshold:
     /// the score is a linear guess), the best few, each with its score, joint model and start.
-    fn candidates(&self, ctx: Context, ranked: &[Ranked], x: &Explanation) -> Vec<(f64, Arc<Hypothesis>, Model, Vec<f64>)> {
+    fn candidates(
+        &self,
+        ctx: Context,
+        ranked: &[Ranked],
+        x: &Explanation,
+    ) -> Vec<(f64, Arc<Hypothesis>, Model, Vec<f64>)> {
         let rest: Vec<&Ranked> = ranked.iter().filter(|r| !x.chosen.iter().any(|c| c.id == r.hypothesis.id)).collect();
         let mut scored: Vec<(f64, Arc<Hypothesis>, Model, Vec<f64>)> = rest
             .par_iter()
@@ -172,7 +177,8 @@ impl Search<'_> {
     /// leave one chosen before it paying for nothing (a pot of a group that stood in for it).
     fn paid_for(&self, ctx: Context, mut x: Explanation, keep: &str) -> Result<Explanation, SimError> {
         while x.chosen.len() > 1 {
-            let starts: Vec<usize> = x.chosen.iter().scan(0, |k, h| Some(std::mem::replace(k, *k + h.params.len()))).collect();
+            let starts: Vec<usize> =
+                x.chosen.iter().scan(0, |k, h| Some(std::mem::replace(k, *k + h.params.len()))).collect();
             let without: Vec<Result<Explanation, SimError>> = (0..x.chosen.len())
                 .into_par_iter()
                 .filter(|&i| x.chosen[i].id != keep)
@@ -187,7 +193,9 @@ impl Search<'_> {
                 .collect();
             let best = self.keep(without).into_iter().min_by(|a, b| a.fit.bic.total_cmp(&b.fit.bic));
             match best {
-                Some(y) if y.fit.bic < x.fit.bic + self.opts.threshold && distinct_from_absent(&y.chosen, &y.fit) => x = y,
+                Some(y) if y.fit.bic < x.fit.bic + self.opts.threshold && distinct_from_absent(&y.chosen, &y.fit) => {
+                    x = y
+                }
                 _ => break,
             }
         }

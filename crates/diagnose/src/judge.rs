@@ -219,28 +219,93 @@ pub fn implausible(
     scales: &crate::nuisance::Scales,
 ) -> Vec<String> {
     let sig = crate::numbers::sig;
+    // The largest in size of values one a run (or one for every run), and which run's it is.
+    let largest = |xs: Vec<f64>| {
+        let i = (0..xs.len()).max_by(|&a, &b| xs[a].abs().total_cmp(&xs[b].abs())).unwrap_or(0);
+        let run = match runs.get(i) {
+            Some(r) if xs.len() == runs.len() && runs.len() > 1 => format!("run {}", r.name),
+            _ => String::new(),
+        };
+        (xs.get(i).copied().unwrap_or(0.0), run)
+    };
     let mut out = Vec::new();
     for (c, o) in &found.offsets {
         let fs = scales.get(c).copied().unwrap_or(1.0);
-        let worst = o.iter().fold(0.0f64, |m, x| m.max(x.abs()));
-        if worst > PLAUSIBLE * fs {
-            out.push(format!("an offset of {} on {c} ({:.1} % of full scale)", sig(worst), 100.0 * worst / fs));
+        let (worst, run) = largest(o.clone());
+        if worst.abs() > PLAUSIBLE * fs {
+            let run = if run.is_empty() { run } else { format!(" in {run}") };
+            out.push(format!(
+                "an offset of {} on {c}{run} ({:.1} % of full scale)",
+                sig(worst),
+                100.0 * worst.abs() / fs
+            ));
         }
     }
     for (c, d) in &found.drifts {
         let fs = scales.get(c).copied().unwrap_or(1.0);
-        let worst = d
-            .iter()
-            .zip(runs)
-            .map(|(rate, r)| (rate * (r.t_end() - r.t.first().copied().unwrap_or(0.0))).abs())
-            .fold(0.0f64, f64::max);
-        if worst > PLAUSIBLE * fs {
+        let moved = d.iter().zip(runs).map(|(rate, r)| rate * (r.t_end() - r.t.first().copied().unwrap_or(0.0)));
+        let (worst, run) = largest(moved.collect());
+        if worst.abs() > PLAUSIBLE * fs {
+            let run = if run.is_empty() { "the run".to_string() } else { run };
             out.push(format!(
-                "a drift on {c} of {} over a run ({:.1} % of full scale)",
+                "a drift on {c} of {} over {run} ({:.1} % of full scale)",
                 sig(worst),
-                100.0 * worst / fs
+                100.0 * worst.abs() / fs
             ));
         }
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::manifest::{Role, RunSpec};
+    use crate::nuisance::Found;
+    use crate::recordings::Measured;
+    use patchboard_patch::Location;
+    use std::collections::BTreeMap;
+    use std::path::{Path, PathBuf};
+
+    fn run(name: &str, seconds: f64) -> Measured {
+        let location = Location::file_start(Path::new("recordings.yaml"));
+        let spec = RunSpec {
+            name: name.into(),
+            file: None,
+            inputs: Vec::new(),
+            duration: None,
+            role: Role::Estimation,
+            location,
+        };
+        let t = vec![0.0, seconds];
+        Measured {
+            name: name.into(),
+            spec,
+            file: PathBuf::new(),
+            t,
+            channels: BTreeMap::new(),
+            columns: BTreeMap::new(),
+        }
+    }
+
+    /// Offsets one a run are named by the run of the largest, with its sign; a common one by
+    /// none; a drift by how far it moves its run's reading, and that run.
+    #[test]
+    fn an_implausible_nuisance_is_named_by_its_run_and_sign() {
+        let runs = [run("step", 10.0), run("big", 20.0)];
+        let scales: crate::nuisance::Scales = [("x".to_string(), 0.5), ("v".to_string(), 2.0)].into();
+        let mut found = Found::default();
+        found.offsets.insert("x".into(), vec![0.01, -0.04]);
+        found.offsets.insert("v".into(), vec![0.2]);
+        found.drifts.insert("v".into(), vec![0.001, -0.006]);
+        let said = implausible(&found, &runs, &scales);
+        assert_eq!(
+            said,
+            [
+                "an offset of 0.2000 on v (10.0 % of full scale)",
+                "an offset of -0.04000 on x in run big (8.0 % of full scale)",
+                "a drift on v of -0.1200 over run big (6.0 % of full scale)",
+            ]
+        );
+    }
 }
