@@ -95,6 +95,26 @@ fn a_mass_on_a_spring_scaled_from_its_physical_units() {
     }
 }
 
+/// The heated block with its heater held on (a setpoint above where the run reaches): the
+/// block's T = Ta + (P/G)(1 − e^(−t/τ)), τ = C/G = 100 s, and the sensor's first-order lag of
+/// it (τ_s = 2 s), through the relay and switch the thermostat drives, on a time scale of 0.1.
+#[test]
+fn a_heated_block_warms_as_its_closed_form_says() {
+    let (ta, rise, tau, tau_s) = (20.0, 80.0, 100.0, 2.0);
+    let t = |t: f64| ta + rise * (1.0 - (-t / tau).exp());
+    let ts = |t: f64| ta + rise * (1.0 - (tau * (-t / tau).exp() - tau_s * (-t / tau_s).exp()) / (tau - tau_s));
+    for method in METHODS {
+        let mut m = textbook("thermostat.yaml");
+        m.set("sp", patchboard_patch::InputValue::Number(95.0)).unwrap();
+        let r = run(&m, 250.0, method);
+        let (et, es) = (worst(&r, "T", |_, s| t(s)), worst(&r, "Ts", |_, s| ts(s)));
+        println!("heated block, {method}: T {et:.1e}, Ts {es:.1e} of full scale");
+        assert!(et < tolerance(method) && es < tolerance(method), "{method}: {et:e}, {es:e}");
+        let heater = r.recording.physical(r.recording.pen("heater").unwrap());
+        assert!(heater.iter().all(|&h| h == 400.0), "the heater stays on below the setpoint");
+    }
+}
+
 #[test]
 fn van_der_pol_against_an_independent_integration() {
     let f = |y: &[f64]| vec![y[1], (1.0 - y[0] * y[0]) * y[1] - y[0]];

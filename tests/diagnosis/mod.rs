@@ -16,6 +16,7 @@ mod rig;
 mod servo;
 mod spring;
 mod tanks;
+mod thermostat;
 
 use crate::support::{load, patches};
 use patchboard_diagnose::{

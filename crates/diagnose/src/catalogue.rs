@@ -87,6 +87,14 @@ impl Hypothesis {
         }
     }
 
+    /// A lag hypothesis fitted up to `hi` seconds (the built-in lags: [`lag_limit`]).
+    pub fn lag_up_to(mut self, hi: f64) -> Hypothesis {
+        if self.is_measurement() {
+            self.params.iter_mut().for_each(|p| p.hi = hi);
+        }
+        self
+    }
+
     /// A lag on one channel: one slow transducer.
     pub fn channel_lag(channel: &str) -> Hypothesis {
         Hypothesis {
@@ -138,6 +146,14 @@ pub fn pot_param(id: &str, s: f64) -> Param {
 
 fn lag_param() -> Param {
     Param { symbol: "tau".into(), input: String::new(), unit: "s".into(), lo: 0.0, hi: 0.5, neutral: 0.0 }
+}
+
+/// The longest lag the built-in lags are fitted to, s, for runs of which the shortest lasts
+/// `shortest` s: half a second, or a fiftieth of that run where that is longer (a transducer
+/// of a slow plant may lag by seconds; a lag near a run's own length is no lag of the reading
+/// but the plant's own slowness).
+pub fn lag_limit(shortest: f64) -> f64 {
+    (shortest / 50.0).max(0.5)
 }
 
 /// The hypotheses of a catalogue directory.

@@ -155,9 +155,11 @@ impl Search<'_> {
         self.tick("pots screened");
         self.cost("the patch as it is and the pot screen");
         let mut hypotheses: Vec<Arc<Hypothesis>> = self.opts.catalogue.hypotheses.clone();
-        hypotheses.push(Arc::new(Hypothesis::recorder_lag()));
+        let shortest = ctx.runs.iter().map(|r| r.t_end() - r.t.first().copied().unwrap_or(0.0)).fold(f64::INFINITY, f64::min);
+        let hi = crate::catalogue::lag_limit(shortest);
+        hypotheses.push(Arc::new(Hypothesis::recorder_lag().lag_up_to(hi)));
         if self.channels.len() > 1 {
-            hypotheses.extend(self.channels.iter().map(|c| Arc::new(Hypothesis::channel_lag(c))));
+            hypotheses.extend(self.channels.iter().map(|c| Arc::new(Hypothesis::channel_lag(c).lag_up_to(hi))));
         }
         // The pots the screen suspects most, each scanned over its dial with the point where the
         // screen's Gauss–Newton step lands.

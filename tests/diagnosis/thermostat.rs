@@ -1,0 +1,39 @@
+//! A heated block under an on/off thermostat (`examples/textbook/thermostat.yaml`), a system
+//! of minutes, not seconds, with a catalogue of its own (`examples/textbook/thermostat/`).
+
+use super::run_on;
+use crate::support::{load, root};
+use patchboard_diagnose::{synth, Drift, Manifest, Nuisances, Offsets, SynthOptions};
+use std::collections::BTreeMap;
+
+/// A quadratic heat loss hidden, read through a thermometer 1 s slower than the patch's, by a
+/// rig that re-zeroes it between runs and quantises to 12 bits. The built-in lags were fitted
+/// up to 0.5 s whatever the runs: the lag sat on that bound and a heater with a thermal mass
+/// of its own took up the rest. Over runs of 400 s they reach 8 s, and the lag is found at its
+/// value beside the loss, nothing else named.
+#[test]
+fn a_slow_thermometer_is_a_lag_of_a_second_not_a_heater_with_a_mass() {
+    let dir = root().join("examples/textbook/thermostat");
+    let patch = root().join("examples/textbook/thermostat.yaml");
+    let manifest = Manifest::load(&dir.join("runs.yaml")).unwrap_or_else(|d| panic!("{d}"));
+    let hidden = load(&patch, &[dir.join("hypotheses/square_loss.yaml")], &[("k2".into(), "0.02".into())]);
+    let rig = SynthOptions {
+        noise: 0.003,
+        bits: Some(12),
+        lag_on: BTreeMap::from([("Ts".to_string(), 1.0)]),
+        offset_spread: BTreeMap::from([("Ts".to_string(), 0.3)]),
+        rate: 2.0,
+        seed: 3,
+        ..SynthOptions::default()
+    };
+    let set = synth(&hidden, &manifest, &rig).expect("synth");
+    let auto = Nuisances { offsets: Offsets::Auto, drift: Drift::Auto };
+    let d = run_on(&load(&patch, &[], &[]), &set, &dir.join("hypotheses"), auto);
+    let mut named = super::causes(&d);
+    named.sort();
+    assert_eq!(named, ["recorder_lag", "square_loss"], "{:?}", d.verdict);
+    for (id, truth, within) in [("recorder_lag", 1.0, 0.1), ("square_loss", 0.02, 0.02)] {
+        let value = d.causes.iter().find(|f| f.hypothesis.id == id).unwrap().values[0];
+        assert!((value / truth - 1.0).abs() < within, "{id}: {value}");
+    }
+}
