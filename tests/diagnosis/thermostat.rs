@@ -3,7 +3,7 @@
 
 use super::run_on;
 use crate::support::{load, root};
-use patchboard_diagnose::{synth, Drift, Manifest, Nuisances, Offsets, SynthOptions};
+use patchboard_diagnose::{synth, Drift, Manifest, Nuisances, Offsets, SynthOptions, Verdict};
 use std::collections::BTreeMap;
 
 /// A quadratic heat loss hidden, read through a thermometer 1 s slower than the patch's, by a
@@ -36,4 +36,34 @@ fn a_slow_thermometer_is_a_lag_of_a_second_not_a_heater_with_a_mass() {
         let value = d.causes.iter().find(|f| f.hypothesis.id == id).unwrap().values[0];
         assert!((value / truth - 1.0).abs() < within, "{id}: {value}");
     }
+}
+
+/// The heater 15 % weak, its on/off state recorded beside the thermometer over 400 s of limit
+/// cycles. A small error in the cycle's period puts the heater's edges out of step by the end
+/// of a run, and least squares then prefers a fit that stops the cycle (the thermometer pot
+/// psx at 0.13 for 0.5): it tripled the thermometer's error, 1.70 % → 5.19 %, and that residual,
+/// independent of the model's signals, was judged coloured noise of 5.11 %, so the verdict
+/// named the pot (ambiguous with another). No noise is larger than what some fit leaves (here
+/// 1.47 %): judged so, the verdict is *not explained*.
+#[test]
+fn a_fit_that_stops_the_cycle_is_no_finding_when_another_fit_leaves_less() {
+    let dir = root().join("examples/textbook/thermostat");
+    let patch = root().join("examples/textbook/thermostat.yaml");
+    let manifest =
+        Manifest::load(&root().join("tests/data/thermostat/runs-heater.yaml")).unwrap_or_else(|d| panic!("{d}"));
+    let hidden = load(&patch, &[dir.join("hypotheses/heater_power.yaml")], &[("hp_scale".into(), "0.85".into())]);
+    let rig = SynthOptions {
+        noise: 0.005,
+        bits: Some(12),
+        offset_spread: BTreeMap::from([("Ts".to_string(), 0.5)]),
+        rate: 2.0,
+        seed: 2,
+        ..SynthOptions::default()
+    };
+    let set = synth(&hidden, &manifest, &rig).expect("synth");
+    let auto = Nuisances { offsets: Offsets::Auto, drift: Drift::Auto };
+    let d = run_on(&load(&patch, &[], &[]), &set, &dir.join("hypotheses"), auto);
+    assert_eq!(d.verdict, Verdict::Unexplained, "{:?}", super::causes(&d));
+    let ts = &d.noise_estimates["Ts"];
+    assert!(ts.bounded_by.as_ref().is_some_and(|(_, left)| *left < 0.5 * ts.residual), "{ts:?}");
 }

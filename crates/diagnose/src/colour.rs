@@ -139,6 +139,7 @@ pub fn estimate(white: f64, runs: &[(&[f64], &[Vec<f64>])]) -> NoiseEstimate {
     let floor = if fast { 0.0 } else { white };
     let own = Ar::fit(&records, MAX_ORDER);
     let white_only = NoiseEstimate {
+        bounded_by: None,
         white,
         order: own.coeffs.len(),
         ar: own.coeffs.clone(),

@@ -273,7 +273,17 @@ impl Search<'_> {
             Some(m) if !x.chosen.is_empty() => m.simulate(ctx.runs, &x.fit.values)?,
             _ => self.base_model.simulate(ctx.runs, &e.baseline.values)?,
         };
-        let estimates = crate::colour::judged_noise(ctx, &pred, &self.noise);
+        let mut estimates = crate::colour::judged_noise(ctx, &pred, &self.noise);
+        // No noise exceeds what some fit leaves: the patch as it is, or a hypothesis alone.
+        let fits = std::iter::once(("the patch as it is".to_string(), &e.baseline))
+            .chain(e.ranked.iter().map(|r| (r.hypothesis.id.clone(), &r.fit)));
+        for (what, fit) in fits {
+            for (c, n) in estimates.iter_mut() {
+                if let Some(&left) = fit.nrmse.get(c) {
+                    n.at_most(&what, left);
+                }
+            }
+        }
         for (c, n) in &estimates {
             self.noise.insert(c.clone(), n.used);
         }

@@ -62,6 +62,9 @@ pub struct NoiseEstimate {
     pub used: f64,
     /// The lag-1 autocorrelation of that noise (0 when white).
     pub rho: f64,
+    /// Another fit that left less on the channel than the noise would be judged (what it was,
+    /// the RMS it left): the noise is at most that, and judged so.
+    pub bounded_by: Option<(String, f64)>,
 }
 
 /// How much a sample of the recordings is worth as evidence, against the white noise a BIC
@@ -83,8 +86,30 @@ pub fn evidence_scale(estimates: &BTreeMap<String, NoiseEstimate>) -> f64 {
 }
 
 impl NoiseEstimate {
+    /// Held to what another fit left on the channel (`what`, RMS `left`): the noise is what
+    /// every model leaves at least, so where this one's residual would be judged noise beyond
+    /// that, the excess is the model's error, not noise. (Within a per cent, it is the same fit
+    /// read again: nothing to say.)
+    pub fn at_most(&mut self, what: &str, left: f64) {
+        if left < 0.99 * self.used {
+            self.used = left;
+            self.bounded_by = Some((what.to_string(), left));
+        }
+    }
+
     /// How the estimate was made, in words.
     pub fn describe(&self) -> String {
+        let told = self.told();
+        match &self.bounded_by {
+            Some((what, left)) => format!(
+                "{told}; but {what} leaves only {:.2} % on it, and no noise is larger than what a fit leaves: judged against that",
+                100.0 * left
+            ),
+            None => told,
+        }
+    }
+
+    fn told(&self) -> String {
         let pct = |x: f64| format!("{:.2} %", 100.0 * x);
         match self.source {
             NoiseSource::White => format!("white, from second differences ({})", pct(self.white)),

@@ -341,6 +341,7 @@ pub fn json(d: &Diagnosis, symptoms: &[ChannelSymptoms], sentences: &[String], p
             "used": n.used, "white": n.white, "residual": n.residual, "ar_order": n.order, "ar": n.ar,
             "predictable": n.predictable, "independence_z": if n.z.is_finite() { json!(n.z) } else { json!(null) },
             "rho": n.rho,
+            "bounded_by": n.bounded_by.as_ref().map(|(what, left)| json!({"fit": what, "left": left})),
         }))).collect::<serde_json::Map<_, _>>(),
         "simulations": d.simulations,
         "jacobians": json!({

@@ -155,7 +155,8 @@ impl Search<'_> {
         self.tick("pots screened");
         self.cost("the patch as it is and the pot screen");
         let mut hypotheses: Vec<Arc<Hypothesis>> = self.opts.catalogue.hypotheses.clone();
-        let shortest = ctx.runs.iter().map(|r| r.t_end() - r.t.first().copied().unwrap_or(0.0)).fold(f64::INFINITY, f64::min);
+        let shortest =
+            ctx.runs.iter().map(|r| r.t_end() - r.t.first().copied().unwrap_or(0.0)).fold(f64::INFINITY, f64::min);
         let hi = crate::catalogue::lag_limit(shortest);
         hypotheses.push(Arc::new(Hypothesis::recorder_lag().lag_up_to(hi)));
         if self.channels.len() > 1 {
