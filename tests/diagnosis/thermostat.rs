@@ -67,3 +67,28 @@ fn a_fit_that_stops_the_cycle_is_no_finding_when_another_fit_leaves_less() {
     let ts = &d.noise_estimates["Ts"];
     assert!(ts.bounded_by.as_ref().is_some_and(|(_, left)| *left < 0.5 * ts.residual), "{ts:?}");
 }
+
+/// Radiation in T⁴ (kelvins), outside the catalogue: the conduction pot pg, 13 % high, stands
+/// in for it. What that leaves the model's own signals predict (0.27 % of full scale, z ≈ 7.6),
+/// the rest a slow residual of 0.63 % judged noise, so the verdict was a plain finding; a
+/// predictable part of three quarters of the white noise (0.30 %) or more now makes it partial.
+#[test]
+fn radiation_outside_the_catalogue_leaves_the_conduction_pot_a_partial_finding() {
+    let dir = root().join("examples/textbook/thermostat");
+    let patch = root().join("examples/textbook/thermostat.yaml");
+    let manifest = Manifest::load(&dir.join("runs.yaml")).unwrap_or_else(|d| panic!("{d}"));
+    let hidden =
+        load(&patch, &[root().join("tests/data/thermostat/t4_radiation.yaml")], &[("epsA".into(), "0.15".into())]);
+    let rig = SynthOptions {
+        noise: 0.003,
+        bits: Some(12),
+        offset_spread: BTreeMap::from([("Ts".to_string(), 0.3)]),
+        rate: 2.0,
+        seed: 5,
+        ..SynthOptions::default()
+    };
+    let set = synth(&hidden, &manifest, &rig).expect("synth");
+    let auto = Nuisances { offsets: Offsets::Auto, drift: Drift::Auto };
+    let d = run_on(&load(&patch, &[], &[]), &set, &dir.join("hypotheses"), auto);
+    assert!(d.verdict == Verdict::Unexplained || d.partial.is_some(), "{:?}: {:?}", d.verdict, super::causes(&d));
+}

@@ -180,7 +180,7 @@ impl Search<'_> {
         self.cost("the separating experiment");
         let gain =
             if mean(&baseline_holdout) > 0.0 { 1.0 - mean(&extended_holdout) / mean(&baseline_holdout) } else { 0.0 };
-        let partial = partial(&x, &self.noise);
+        let partial = partial(&x, &self.noise, &noise_estimates);
         // Held to the held-out runs and to the residual left (`judge.rs`).
         let bought = crate::judge::bought(&baseline_holdout, &extended_holdout, sigma);
         let left = crate::judge::residual_left(ctx, &pred, &self.noise);
@@ -315,8 +315,27 @@ fn at_bound(causes: &[Finding]) -> Vec<String> {
 }
 
 /// Why the fit is partial, when it is: a right model leaves the noise (in-sample error ≈
-/// noise); a quarter more is structure left over.
-fn partial(x: &Explanation, noise: &BTreeMap<String, f64>) -> Option<String> {
+/// noise); a quarter more is structure left over. So is a part of the residual the model's
+/// own signals predict (`colour.rs`), once it is three quarters of the recording's white noise:
+/// the same misfit (√(1 + 0.75²) = 1.25) however slow the rest, which is judged noise.
+fn partial(
+    x: &Explanation,
+    noise: &BTreeMap<String, f64>,
+    estimates: &BTreeMap<String, NoiseEstimate>,
+) -> Option<String> {
+    let names = || x.chosen.iter().map(|h| h.id.as_str()).collect::<Vec<_>>().join(" + ");
+    let predicted = estimates
+        .iter()
+        .filter(|(_, n)| n.predictable > 0.0)
+        .max_by(|a, b| (a.1.predictable / a.1.white.max(1e-9)).total_cmp(&(b.1.predictable / b.1.white.max(1e-9))));
+    if let Some((c, n)) = predicted.filter(|(_, n)| !x.chosen.is_empty() && n.predictable >= 0.75 * n.white) {
+        return Some(format!(
+            "the model's own signals predict {:.2} % of full scale of what the extended patch leaves on {c}, where the recording's white noise is {:.2} %: a structure remains, so the effect is {} only in part, or not exactly in the form the catalogue has",
+            100.0 * n.predictable,
+            100.0 * n.white,
+            names()
+        ));
+    }
     let left = mean(&x.fit.nrmse);
     let floor =
         mean(&noise.iter().filter(|(c, _)| x.fit.nrmse.contains_key(*c)).map(|(c, v)| (c.clone(), *v)).collect());
@@ -325,7 +344,7 @@ fn partial(x: &Explanation, noise: &BTreeMap<String, f64>) -> Option<String> {
                 "the extended patch still leaves {:.2} % of full scale where the noise is about {:.2} %: the effect is {} only in part, or not exactly in the form the catalogue has",
                 100.0 * left,
                 100.0 * floor,
-                x.chosen.iter().map(|h| h.id.as_str()).collect::<Vec<_>>().join(" + ")
+                names()
             )
         })
 }
