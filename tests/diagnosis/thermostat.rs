@@ -92,3 +92,19 @@ fn radiation_outside_the_catalogue_leaves_the_conduction_pot_a_partial_finding()
     let d = run_on(&load(&patch, &[], &[]), &set, &dir.join("hypotheses"), auto);
     assert!(d.verdict == Verdict::Unexplained || d.partial.is_some(), "{:?}: {:?}", d.verdict, super::causes(&d));
 }
+
+/// A hypothesis whose range reaches values the patch cannot take (a thermometer four times
+/// faster needs its pot at 2.5): the fit keeps to the rest of the range, and the report says
+/// which values were refused and why, where it once said nothing.
+#[test]
+fn values_the_patch_refuses_inside_a_range_are_reported() {
+    let patch = root().join("examples/textbook/thermostat.yaml");
+    let manifest =
+        Manifest::load(&root().join("examples/textbook/thermostat/runs.yaml")).unwrap_or_else(|d| panic!("{d}"));
+    let rig = SynthOptions { noise: 0.003, rate: 2.0, seed: 1, ..SynthOptions::default() };
+    let set = synth(&load(&patch, &[], &[]), &manifest, &rig).expect("synth");
+    let none = Nuisances { offsets: Offsets::None, drift: Drift::Off };
+    let d = run_on(&load(&patch, &[], &[]), &set, &root().join("tests/data/thermostat/wide"), none);
+    let (_, why) = d.refused.iter().find(|(h, _)| h == "sensor_lag").expect("sensor_lag's refusal reported");
+    assert!(why.starts_with("at sl_scale = ") && why.contains("`psx`") && why.contains("outside [0, 1]"), "{why}");
+}

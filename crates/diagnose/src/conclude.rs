@@ -241,6 +241,7 @@ impl Search<'_> {
             costs: self.costs.clone(),
             extended_hypotheses: x.chosen,
             skipped: self.skipped.lock().expect("not poisoned").clone(),
+            refused: self.mopts.refused.lock().unwrap_or_else(|p| p.into_inner()).clone().into_iter().collect(),
             threshold: self.opts.threshold,
             minor_share: self.opts.minor,
             dials: self.base_model.machine().pot_settings().into_iter().map(|(id, _)| id).collect(),

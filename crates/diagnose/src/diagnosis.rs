@@ -218,6 +218,9 @@ pub struct Diagnosis {
     pub extended_hypotheses: Vec<Arc<Hypothesis>>,
     /// Hypotheses or combinations left out, and why (the patch refused their values).
     pub skipped: Vec<String>,
+    /// Values the patch refused inside a hypothesis's range, so the fit kept to the rest of
+    /// it: (the hypotheses, the first such values and why).
+    pub refused: Vec<(String, String)>,
     /// The criteria it was held to: the BIC an effect must gain, and the share of the noise
     /// (held-out) below which an effect is minor.
     pub threshold: f64,

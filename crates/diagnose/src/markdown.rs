@@ -302,10 +302,19 @@ fn nuisances(s: &mut String, d: &Diagnosis, patch: &Patch) {
 
 /// What the patch refused, and what the diagnosis took and wrote.
 fn left_out(s: &mut String, d: &Diagnosis) {
+    if !d.skipped.is_empty() || !d.refused.is_empty() {
+        s.push_str("\n## Left out\n");
+    }
     if !d.skipped.is_empty() {
-        s.push_str("\n## Left out\n\nThe patch refused these values, so what needed them was not tried:\n\n");
+        s.push_str("\nThe patch refused these values, so what needed them was not tried:\n\n");
         for m in &d.skipped {
             let _ = writeln!(s, "- {}", m.lines().next().unwrap_or(m));
+        }
+    }
+    if !d.refused.is_empty() {
+        s.push_str("\nInside these hypotheses' ranges the patch refused some values, so their fits kept to the rest (the first refused, and why):\n\n");
+        for (h, why) in &d.refused {
+            let _ = writeln!(s, "- {}: {why}", if h.is_empty() { "the patch as it is" } else { h });
         }
     }
     let _ = writeln!(

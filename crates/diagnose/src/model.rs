@@ -16,6 +16,7 @@ use crate::uncertain::Calibration;
 use patchboard_engine::{BuildOptions, Machine, Method, PotMode, RunConfig};
 use patchboard_patch::{InputValue, Patch};
 use rayon::prelude::*;
+use std::collections::BTreeMap;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::{Arc, Mutex};
 
@@ -96,6 +97,9 @@ pub struct ModelOptions {
     pub calibrated: Option<Arc<Vec<f64>>>,
     /// The Jacobians taken so far, shared like the count.
     pub jacobians: Arc<Mutex<Jacobians>>,
+    /// Values the patch refused, shared like the count: the first refusal of each model (its
+    /// hypotheses), in words.
+    pub refused: Arc<Mutex<BTreeMap<String, String>>>,
 }
 
 impl Default for ModelOptions {
@@ -107,6 +111,7 @@ impl Default for ModelOptions {
             calibration: Arc::default(),
             calibrated: None,
             jacobians: Arc::default(),
+            refused: Arc::default(),
         }
     }
 }
@@ -126,6 +131,7 @@ pub struct Model {
     /// Where the calibration parameters start.
     cal_at: Vec<f64>,
     jacobians: Arc<Mutex<Jacobians>>,
+    refused: Arc<Mutex<BTreeMap<String, String>>>,
 }
 
 impl Model {
@@ -154,6 +160,7 @@ impl Model {
             cal_at: opts.calibrated.as_deref().cloned().unwrap_or_else(|| opts.calibration.nominal()),
             calibration: Arc::clone(&opts.calibration),
             jacobians: Arc::clone(&opts.jacobians),
+            refused: Arc::clone(&opts.refused),
         })
     }
 
@@ -252,6 +259,7 @@ impl Model {
             calibration: Arc::clone(&self.calibration),
             cal_at: self.cal_at.clone(),
             jacobians: Arc::clone(&self.jacobians),
+            refused: Arc::clone(&self.refused),
         })
     }
 
@@ -355,7 +363,10 @@ impl Model {
     ) -> Result<(Machine, RunConfig, Option<Vec<usize>>), SimError> {
         let mut m = self.machine.clone();
         let all = inputs.iter().chain(settings).map(|(n, v)| (n.as_str(), v.clone()));
-        m.set_many(all).map_err(|d| fail(run, d.to_string()))?;
+        m.set_many(all).map_err(|d| {
+            self.refusal(settings, &d.to_string());
+            fail(run, d.to_string())
+        })?;
         let (t, at) = reading::instants(instants, lagged);
         let t_end = t.last().copied().filter(|t| *t > 0.0).unwrap_or(self.dt);
         let cfg = RunConfig {
@@ -376,6 +387,24 @@ impl Model {
             Ok(_) => n.exact += 1,
             Err(why) => *n.differenced.entry(why.clone()).or_default() += 1,
         }
+    }
+
+    /// Notes the first values of this model's hypotheses the patch refused, and why.
+    fn refusal(&self, settings: &[(String, InputValue)], why: &str) {
+        let key = self.hypotheses.iter().map(|h| h.id.as_str()).collect::<Vec<_>>().join(" + ");
+        let names: Vec<&str> = self.hypotheses.iter().flat_map(|h| h.params.iter().map(|p| p.input.as_str())).collect();
+        let at: Vec<String> = settings
+            .iter()
+            .filter(|(n, _)| names.contains(&n.as_str()))
+            .map(|(n, v)| match v {
+                InputValue::Number(x) => format!("{n} = {}", crate::numbers::sig(*x)),
+                _ => n.clone(),
+            })
+            .collect();
+        let why = why.lines().next().unwrap_or(why);
+        let why = why.strip_prefix("error: ").unwrap_or(why);
+        let mut r = self.refused.lock().unwrap_or_else(|p| p.into_inner());
+        r.entry(key).or_insert_with(|| format!("at {}: {why}", at.join(", ")));
     }
 
     /// Counts `n` simulations of one run.

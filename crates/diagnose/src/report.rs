@@ -350,6 +350,7 @@ pub fn json(d: &Diagnosis, symptoms: &[ChannelSymptoms], sentences: &[String], p
         }),
         "costs": d.costs.iter().map(|(stage, sims)| json!({"stage": stage, "simulations_so_far": sims})).collect::<Vec<_>>(),
         "skipped": d.skipped,
+        "refused": d.refused.iter().map(|(h, why)| json!({"hypotheses": h, "first": why})).collect::<Vec<_>>(),
         "symptoms": sentences,
         "channels": symptoms,
     })

@@ -82,6 +82,9 @@ pub fn summary(d: &Diagnosis, reported: &Reported, patch: &Patch) -> String {
             params.join(", ")
         ));
     }
+    for (h, why) in &d.refused {
+        s.push_str(&format!("  (the patch refused {h} {why}; its fit kept to the rest of its range)\n"));
+    }
     s.push_str(&format!("verdict: {}\n", report::verdict_text(d, patch)));
     s
 }
