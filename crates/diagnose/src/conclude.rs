@@ -180,7 +180,7 @@ impl Search<'_> {
         self.cost("the separating experiment");
         let gain =
             if mean(&baseline_holdout) > 0.0 { 1.0 - mean(&extended_holdout) / mean(&baseline_holdout) } else { 0.0 };
-        let partial = partial(&x, &self.noise, &noise_estimates);
+        let partial = partial(&x, &causes, &self.noise, &noise_estimates);
         // Held to the held-out runs and to the residual left (`judge.rs`).
         let bought = crate::judge::bought(&baseline_holdout, &extended_holdout, sigma);
         let left = crate::judge::residual_left(ctx, &pred, &self.noise);
@@ -319,12 +319,17 @@ fn at_bound(causes: &[Finding]) -> Vec<String> {
 /// noise); a quarter more is structure left over. So is a part of the residual the model's
 /// own signals predict (`colour.rs`), once it is three quarters of the recording's white noise:
 /// the same misfit (√(1 + 0.75²) = 1.25) however slow the rest, which is judged noise.
+/// The effects named are the causes (those minor are not), or all chosen where none is.
 fn partial(
     x: &Explanation,
+    causes: &[Finding],
     noise: &BTreeMap<String, f64>,
     estimates: &BTreeMap<String, NoiseEstimate>,
 ) -> Option<String> {
-    let names = || x.chosen.iter().map(|h| h.id.as_str()).collect::<Vec<_>>().join(" + ");
+    let names = || match causes.is_empty() {
+        true => x.chosen.iter().map(|h| h.id.as_str()).collect::<Vec<_>>().join(" + "),
+        false => causes.iter().map(|f| f.hypothesis.id.as_str()).collect::<Vec<_>>().join(" + "),
+    };
     let predicted = estimates
         .iter()
         .filter(|(_, n)| n.predictable > 0.0)
