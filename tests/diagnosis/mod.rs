@@ -13,6 +13,7 @@ mod jacobian;
 mod oscillator;
 mod pots;
 mod rig;
+mod rlc;
 mod servo;
 mod spring;
 mod tanks;

@@ -37,8 +37,9 @@ impl Search<'_> {
     /// effects together (friction and a hardening spring each move the dials a little), and
     /// growth from it never reaches them. The better is kept ([`Search::better`]).
     pub fn grown(&mut self, ctx: Context, e: &Explored, x: Explanation) -> Result<Explanation, SimError> {
+        let group = x.chosen.first().is_some_and(|h| matches!(&h.effect, Effect::Pots(p) if p.len() > 1));
         let x = self.grow(ctx, &e.ranked, x)?;
-        if !x.chosen.first().is_some_and(|h| matches!(&h.effect, Effect::Pots(p) if p.len() > 1)) {
+        if !group {
             return Ok(x);
         }
         let threshold = self.opts.threshold;
@@ -54,11 +55,17 @@ impl Search<'_> {
     }
 
     /// Of two explanations, the one with more parameters where its BIC is lower by the
-    /// threshold (what an effect added must pay), else the other; with as many, the lower.
+    /// threshold (what an effect added must pay), else the other; with as many, the one that
+    /// frees more pots likewise; with as many of both, the lower.
     pub fn better(&self, a: Explanation, b: Explanation) -> Explanation {
         let n = |x: &Explanation| x.chosen.iter().map(|h| h.params.len()).sum::<usize>();
+        let pots = |x: &Explanation| {
+            x.chosen.iter().filter(|h| matches!(h.effect, Effect::Pots(_))).map(|h| h.params.len()).sum::<usize>()
+        };
         let t = self.opts.threshold;
-        let wins = match n(&b).cmp(&n(&a)) {
+        // More parameters must pay the threshold; with as many, so must more pots freed (a pot
+        // a physical effect scales is the same change, and the effect names its reason).
+        let wins = match n(&b).cmp(&n(&a)).then(pots(&b).cmp(&pots(&a))) {
             std::cmp::Ordering::Greater => b.fit.bic < a.fit.bic - t,
             std::cmp::Ordering::Equal => b.fit.bic < a.fit.bic,
             std::cmp::Ordering::Less => b.fit.bic < a.fit.bic + t,
@@ -89,7 +96,49 @@ impl Search<'_> {
                 _ => break,
             }
         }
-        Ok(x)
+        self.trimmed(ctx, x)
+    }
+
+    /// Each group of pots in `x` rid, one pot at a time, of the pot whose absence costs least
+    /// while that costs less than the threshold of BIC (the group's charge for the search
+    /// falling with its size): a group chosen before the effects that followed it may keep a
+    /// pot that only took up what they now explain (a recorder's lag, a pot or two a few
+    /// tenths of a per cent off beside the one that is wrong).
+    fn trimmed(&self, ctx: Context, mut x: Explanation) -> Result<Explanation, SimError> {
+        let dials = self.base_model.machine().pot_settings().len();
+        loop {
+            let mut trials = Vec::new();
+            let mut k = 0;
+            for (i, h) in x.chosen.iter().enumerate() {
+                if matches!(h.effect, Effect::Pots(_)) && h.params.len() > 1 {
+                    trials.extend((0..h.params.len()).map(|a| (i, k, a)));
+                }
+                k += h.params.len();
+            }
+            let without: Vec<Result<Explanation, SimError>> = trials
+                .into_par_iter()
+                .map(|(i, k, a)| {
+                    let h = &x.chosen[i];
+                    let pots: Vec<(&str, f64)> = (0..h.params.len())
+                        .filter(|&b| b != a)
+                        .map(|b| (h.params[b].input.as_str(), h.params[b].neutral))
+                        .collect();
+                    let mut chosen = x.chosen.clone();
+                    chosen[i] = Arc::new(Hypothesis::pots(&pots).among(dials));
+                    let mut start = x.fit.values.clone();
+                    start.remove(k + a);
+                    let m = self.model_of(&chosen)?;
+                    Ok(Explanation { fit: fit(&m, ctx, Some(&start), 4)?, chosen, model: Some(m) })
+                })
+                .collect();
+            let best = self.keep(without).into_iter().min_by(|a, b| a.fit.bic.total_cmp(&b.fit.bic));
+            match best {
+                Some(y) if y.fit.bic < x.fit.bic + self.opts.threshold && distinct_from_absent(&y.chosen, &y.fit) => {
+                    x = y
+                }
+                _ => return Ok(x),
+            }
+        }
     }
 
     /// The hypotheses not yet in `x` whose score there says they could pay (half the threshold:
