@@ -165,6 +165,17 @@ fn input_text(name: &str, value: &str) -> String {
 fn next(s: &mut String, d: &Diagnosis) {
     s.push_str("\n## What to record next\n\n");
     match &d.experiment {
+        Some(e) if e.separation_sigma < 1.0 => {
+            let _ = writeln!(
+                s,
+                "No run of those tried tells {} from {}: the best, run `{}` again with {}, separates their predictions by {:.1} σ. On these inputs they are one change; only a measurement of the parts can say which.",
+                d.causes.first().map_or("", |f| f.hypothesis.id.as_str()),
+                d.ambiguous_with.first().map_or("", String::as_str),
+                e.run,
+                e.change,
+                e.separation_sigma
+            );
+        }
         Some(e) => {
             let _ = writeln!(
                 s,

@@ -160,6 +160,15 @@ pub fn verdict_text(d: &Diagnosis, patch: &Patch) -> String {
     if let (Some(first), false) = (d.causes.first(), d.ambiguous_with.is_empty()) {
         let _ = write!(s, " The data fit {} as well as {}", d.ambiguous_with.join(", "), first.hypothesis.id);
         match &d.experiment {
+            // A separation under the noise separates nothing: the explanations predict alike
+            // whatever was tried (two forms of one change, say).
+            Some(e) if e.separation_sigma < 1.0 => {
+                let _ = write!(
+                    s,
+                    "; no experiment tried tells them apart (the best, run `{}` again with {}, separates their predictions by {:.1} σ): on these inputs they are one change, and only a measurement of the parts can say which.",
+                    e.run, e.change, e.separation_sigma
+                );
+            }
             Some(e) => {
                 let _ = write!(
                     s,
