@@ -14,6 +14,10 @@ use nalgebra::DMatrix;
 use rayon::prelude::*;
 use std::sync::Arc;
 
+/// An explanation with an effect (or a pot of a group) taken out: its effects, and where its
+/// fit starts.
+type Reduced = (Vec<Arc<Hypothesis>>, Vec<f64>);
+
 impl Search<'_> {
     /// The explanation to grow from: the best single that pays and is distinct from absent, or
     /// that predicts the validation runs better by the practical margin.
@@ -115,8 +119,8 @@ impl Search<'_> {
                 }
                 k += h.params.len();
             }
-            let without: Vec<Result<Explanation, SimError>> = trials
-                .into_par_iter()
+            let without: Vec<Reduced> = trials
+                .into_iter()
                 .map(|(i, k, a)| {
                     let h = &x.chosen[i];
                     let pots: Vec<(&str, f64)> = (0..h.params.len())
@@ -127,16 +131,12 @@ impl Search<'_> {
                     chosen[i] = Arc::new(Hypothesis::pots(&pots).among(dials));
                     let mut start = x.fit.values.clone();
                     start.remove(k + a);
-                    let m = self.model_of(&chosen)?;
-                    Ok(Explanation { fit: fit(&m, ctx, Some(&start), 4)?, chosen, model: Some(m) })
+                    (chosen, start)
                 })
                 .collect();
-            let best = self.keep(without).into_iter().min_by(|a, b| a.fit.bic.total_cmp(&b.fit.bic));
-            match best {
-                Some(y) if y.fit.bic < x.fit.bic + self.opts.threshold && distinct_from_absent(&y.chosen, &y.fit) => {
-                    x = y
-                }
-                _ => return Ok(x),
+            match self.cheapest_without(ctx, &x, without) {
+                Some(y) => x = y,
+                None => return Ok(x),
             }
         }
     }
@@ -228,27 +228,39 @@ impl Search<'_> {
         while x.chosen.len() > 1 {
             let starts: Vec<usize> =
                 x.chosen.iter().scan(0, |k, h| Some(std::mem::replace(k, *k + h.params.len()))).collect();
-            let without: Vec<Result<Explanation, SimError>> = (0..x.chosen.len())
-                .into_par_iter()
+            let without: Vec<Reduced> = (0..x.chosen.len())
                 .filter(|&i| x.chosen[i].id != keep)
                 .map(|i| {
                     let mut chosen = x.chosen.clone();
                     let gone = chosen.remove(i);
                     let mut start = x.fit.values.clone();
                     start.drain(starts[i]..starts[i] + gone.params.len());
-                    let m = self.model_of(&chosen)?;
-                    Ok(Explanation { fit: fit(&m, ctx, Some(&start), 4)?, chosen, model: Some(m) })
+                    (chosen, start)
                 })
                 .collect();
-            let best = self.keep(without).into_iter().min_by(|a, b| a.fit.bic.total_cmp(&b.fit.bic));
-            match best {
-                Some(y) if y.fit.bic < x.fit.bic + self.opts.threshold && distinct_from_absent(&y.chosen, &y.fit) => {
-                    x = y
-                }
-                _ => break,
+            match self.cheapest_without(ctx, &x, without) {
+                Some(y) => x = y,
+                None => break,
             }
         }
         Ok(x)
+    }
+
+    /// Of `x` reduced each way of `without` (its effects, and where the fit starts), refitted
+    /// in parallel: the best by BIC where it costs less than the threshold against `x` and is
+    /// still distinct from its absence.
+    fn cheapest_without(&self, ctx: Context, x: &Explanation, without: Vec<Reduced>) -> Option<Explanation> {
+        let fitted: Vec<Result<Explanation, SimError>> = without
+            .into_par_iter()
+            .map(|(chosen, start)| {
+                let m = self.model_of(&chosen)?;
+                Ok(Explanation { fit: fit(&m, ctx, Some(&start), 4)?, chosen, model: Some(m) })
+            })
+            .collect();
+        self.keep(fitted)
+            .into_iter()
+            .min_by(|a, b| a.fit.bic.total_cmp(&b.fit.bic))
+            .filter(|y| y.fit.bic < x.fit.bic + self.opts.threshold && distinct_from_absent(&y.chosen, &y.fit))
     }
 
     /// Drops, while the explanation cannot be told from its absence, the first effect with a
