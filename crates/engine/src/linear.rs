@@ -94,6 +94,10 @@ pub(crate) struct Linear {
     blocks: usize,
     /// How many of them the last point ran.
     blocks_now: usize,
+    /// At the last point, the state Jacobian ∂ẋₖ/∂xₗ at `jac[k·n + l]`, and each direction's
+    /// ∂ẋₖ/∂p at `dp[k·lanes + lane]`: the directions' rates are then one small dense product.
+    jac: Vec<f64>,
+    dp: Vec<f64>,
     /// The signals, a block's input moved in turn (its differences).
     scratch: Vec<f64>,
     /// The chains as native code, where the program runs as native code and it could be made.
@@ -138,6 +142,8 @@ impl Linear {
             direct,
             blocks,
             blocks_now: 0,
+            jac: vec![0.0; p.states.len() * p.states.len()],
+            dp: Vec::new(),
             scratch: vec![0.0; p.signals],
             native: None,
             still: Vec::new(),
@@ -150,6 +156,7 @@ impl Linear {
         }
         lin.chain(p);
         let why = dirs.iter().map(|&(q, delta)| lin.seed(p, q, delta).err()).collect();
+        lin.dp = vec![0.0; dirs.len() * p.states.len()];
         if p.is_native() {
             lin.native = lin.compiled(p);
         }
@@ -284,6 +291,7 @@ impl Linear {
         }
         self.blocks_now = w;
         self.still = still;
+        self.dense();
     }
 
     /// Each direction's b and c at `at` (`still`: which states are held still).
@@ -342,12 +350,53 @@ impl Linear {
         }
     }
 
-    /// Direction `lane`'s rates at the point, its states' tangents `s`, into `out`.
-    pub fn rates(&self, lane: usize, s: &[f64], out: &mut [f64]) {
-        let n = self.states.len();
-        self.along(lane, s, 0..n, out);
-        for (&(k, ..), c) in self.rates[lane].iter().zip(&self.c[lane]) {
-            out[k] += c;
+    /// The rates' part of the adjoints laid out dense: the state Jacobian, and ∂ẋₖ/∂p of
+    /// every direction, Σᵢ aᵢₖ · bᵢ + cₖ, by rate.
+    fn dense(&mut self) {
+        let (n, lanes) = (self.states.len(), self.seeds.len());
+        for (k, row) in self.jac.chunks_exact_mut(n.max(1)).enumerate().take(n) {
+            let adj = &self.adj[k / 4];
+            for (j, &sig) in row.iter_mut().zip(&self.states) {
+                *j = adj[sig as usize][k % 4];
+            }
+        }
+        for (lane, (seeds, b)) in self.seeds.iter().zip(&self.b).enumerate() {
+            // Four rates at a time, as the adjoints lie.
+            for (blk, adj) in self.adj.iter().enumerate().take(n.div_ceil(4)) {
+                let mut d = [0.0; 4];
+                for (seed, &x) in seeds.iter().zip(b) {
+                    let a = adj[seed.signal as usize];
+                    for l in 0..4 {
+                        d[l] += a[l] * x;
+                    }
+                }
+                for (k, d) in (4 * blk..n).zip(d) {
+                    self.dp[k * lanes + lane] = d;
+                }
+            }
+            for (&(k, ..), c) in self.rates[lane].iter().zip(&self.c[lane]) {
+                self.dp[k * lanes + lane] += c;
+            }
+        }
+    }
+
+    /// Every direction's rates at the point from its states' tangents: `s` and `out` laid out
+    /// by state, the directions side by side (`s[l·lanes + lane]`), so that each is a row of
+    /// one small product.
+    pub fn rates(&self, s: &[f64], out: &mut [f64]) {
+        let (n, lanes) = (self.states.len(), self.seeds.len());
+        if lanes == 0 {
+            return;
+        }
+        for (k, (o, dp)) in out.chunks_exact_mut(lanes).zip(self.dp.chunks_exact(lanes)).enumerate().take(n) {
+            o.copy_from_slice(dp);
+            for (&j, x) in self.jac[k * n..k * n + n].iter().zip(s.chunks_exact(lanes)) {
+                if j != 0.0 {
+                    for (o, x) in o.iter_mut().zip(x) {
+                        *o += j * x;
+                    }
+                }
+            }
         }
     }
 

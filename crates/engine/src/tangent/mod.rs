@@ -41,7 +41,7 @@ use crate::program::{Modes, Program};
 use crate::recorder::Recording;
 use crate::solver::hermite;
 use crate::tape::Tape;
-use stages::Step;
+use stages::{Lanes, Step};
 pub use stages::{Way, CHAINED_FROM};
 
 mod jump;
@@ -104,6 +104,8 @@ pub(crate) struct Tangents {
     /// The derivative chained through the blocks, every direction's, where the stages are
     /// chained; else each direction's program is evaluated at every stage (`Way`).
     chain: Option<Linear>,
+    /// The directions' tangents side by side through a chained step.
+    lanes: Lanes,
     /// Each switch's component id, for what is said.
     switch_ids: Vec<String>,
 }
@@ -161,6 +163,7 @@ impl Tangents {
             }
             lin
         });
+        let lanes = if chain.is_some() { Lanes::new(n, dirs.len()) } else { Lanes::default() };
         Ok(Tangents {
             dirs,
             v_end: vec![0.0; sig],
@@ -173,6 +176,7 @@ impl Tangents {
             sdx: vec![0.0; n],
             x4: vec![0.0; n],
             f4: vec![0.0; n],
+            lanes,
             chain,
             switch_ids: p.guards.iter().map(|(s, _)| m.id(*s).to_string()).collect(),
         })

@@ -26,11 +26,13 @@ pub const CHAINED_FROM: [usize; 2] = [6, 3];
 
 impl Tangents {
     /// Each direction's tangent through the run's step `st`, its stages' rates and its end's
-    /// chained through the blocks at the run's own stages.
+    /// chained through the blocks at the run's own stages, every direction at once ([`Lanes`]).
     pub(super) fn chained(&mut self, p: &Program, st: &Step) {
         let Some(lin) = self.chain.as_mut() else { return };
         let Step { t, h, t1, back, x0, k, vk, .. } = *st;
         let (n, pp) = (x0.len(), p.piece_time(t));
+        let w = &mut self.lanes;
+        w.gather(&self.dirs);
         for (i, c) in [0.5, 0.5, 1.0].into_iter().enumerate() {
             // The run's own stage, and its signals there (the last moved back from a change).
             let at = if i == 2 { t + h - back } else { t + c * h };
@@ -44,19 +46,15 @@ impl Tangents {
                 &vk[i]
             };
             lin.at(p, (p.problem_time(at), pp), v, st.modes, st.held, false);
-            for (l, d) in self.dirs.iter_mut().enumerate() {
-                let prev = if i == 0 { &d.ds } else { &d.dk[i - 1] };
-                for ((x, s), r) in d.xt.iter_mut().zip(&d.s).zip(prev) {
-                    *x = s + c * h * r;
-                }
-                lin.rates(l, &d.xt, &mut d.dk[i]);
+            let prev = if i == 0 { &w.ds } else { &w.dk[i - 1] };
+            for ((x, s), r) in w.xt.iter_mut().zip(&w.s).zip(prev) {
+                *x = s + c * h * r;
             }
+            lin.rates(&w.xt, &mut w.dk[i]);
         }
-        for d in &mut self.dirs {
-            let [dk2, dk3, dk4] = &d.dk;
-            for j in 0..n {
-                d.s1[j] = d.s[j] + h / 6.0 * (d.ds[j] + 2.0 * (dk2[j] + dk3[j]) + dk4[j]);
-            }
+        let [dk2, dk3, dk4] = &w.dk;
+        for (j, s1) in w.s1.iter_mut().enumerate() {
+            *s1 = w.s[j] + h / 6.0 * (w.ds[j] + 2.0 * (dk2[j] + dk3[j]) + dk4[j]);
         }
         let ve = if st.event {
             for j in 0..n {
@@ -70,9 +68,10 @@ impl Tangents {
         // The pens at the end, where a sample may fall on it.
         let due = self.dirs.first().is_some_and(|d| d.tape.due_at(t1 / p.time_scale));
         lin.at(p, (p.problem_time(t1 - back), pp), ve, st.modes, st.held, due);
-        for (l, d) in self.dirs.iter_mut().enumerate() {
-            lin.rates(l, &d.s1, &mut d.ds1);
-            if due {
+        lin.rates(&w.s1, &mut w.ds1);
+        w.scatter(&mut self.dirs);
+        if due {
+            for (l, d) in self.dirs.iter_mut().enumerate() {
                 lin.pens(l, &d.s1, &mut d.ve);
             }
         }
@@ -158,4 +157,48 @@ struct Last<'a> {
     f4: &'a [f64],
     xe: &'a [f64],
     fe: &'a [f64],
+}
+
+/// Every direction's tangent through a chained step, laid out by state with the directions
+/// side by side (`s[j·lanes + lane]`), so that each stage is one pass over them all: the
+/// tangent and its rate at the step's start, each stage's rate, the stage's tangent, and the
+/// tangent and its rate at the step's end.
+#[derive(Default)]
+pub(super) struct Lanes {
+    s: Vec<f64>,
+    ds: Vec<f64>,
+    dk: [Vec<f64>; 3],
+    xt: Vec<f64>,
+    s1: Vec<f64>,
+    ds1: Vec<f64>,
+}
+
+impl Lanes {
+    /// Room for `lanes` directions of `n` states.
+    pub(super) fn new(n: usize, lanes: usize) -> Lanes {
+        let m = || vec![0.0; n * lanes];
+        Lanes { s: m(), ds: m(), dk: std::array::from_fn(|_| m()), xt: m(), s1: m(), ds1: m() }
+    }
+
+    /// Each direction's tangent and rate at the step's start, from its own.
+    fn gather(&mut self, dirs: &[Dir]) {
+        let lanes = dirs.len();
+        for (l, d) in dirs.iter().enumerate() {
+            for (j, (s, ds)) in d.s.iter().zip(&d.ds).enumerate() {
+                self.s[j * lanes + l] = *s;
+                self.ds[j * lanes + l] = *ds;
+            }
+        }
+    }
+
+    /// Each direction's tangent and rate at the step's end, into its own.
+    fn scatter(&self, dirs: &mut [Dir]) {
+        let lanes = dirs.len();
+        for (l, d) in dirs.iter_mut().enumerate() {
+            for (j, (s1, ds1)) in d.s1.iter_mut().zip(&mut d.ds1).enumerate() {
+                *s1 = self.s1[j * lanes + l];
+                *ds1 = self.ds1[j * lanes + l];
+            }
+        }
+    }
 }
