@@ -91,7 +91,7 @@ fn inputs_that_are_no_regular_files_are_refused_at_once() {
         (write("db.yaml", &format!("base: .\n{body}")), "db.yaml:1:7: the base patch "),
         (write("zp.yaml", &format!("parameters: /dev/zero\n{body}")), "zp.yaml:1:13: the parameter file /dev/zero"),
         (write("zm.yaml", &format!("mods: [fifo.yaml]\n{body}")), "zm.yaml:1:8: the mod "),
-        (fifo.clone(), "fifo.yaml:1:1: the patch is not a regular file"),
+        (fifo.clone(), "fifo.yaml: the patch is not a regular file"),
     ];
     for (patch, says) in &cases {
         let stderr = fails(&["check", s(patch)], 2);
@@ -116,6 +116,33 @@ fn inputs_that_are_no_regular_files_are_refused_at_once() {
         let stderr = fails(&args, 2);
         assert!(stderr.contains(says), "{args:?}: {stderr}");
     }
+}
+
+#[test]
+fn a_file_that_cannot_be_read_is_named_without_a_line_it_does_not_have() {
+    let dir = tempfile::tempdir().unwrap();
+    let osc = root().join(OSC);
+    let empty = dir.path().join("empty");
+    std::fs::create_dir(&empty).unwrap();
+    let missing = dir.path().join("missing.yaml");
+    let stderr = fails(&["check", s(&missing)], 2);
+    assert!(stderr.contains(&format!("{}: cannot read the patch", missing.display())), "{stderr}");
+    // A directory named as a recording set that holds none: what a set is, and where it is told.
+    let stderr = fails(&["diagnose", "--data", s(&empty), "--patch", s(&osc)], 2);
+    let manifest = empty.join("recordings.yaml");
+    assert!(stderr.contains(&format!("{}: cannot read the manifest", manifest.display())), "{stderr}");
+    assert!(stderr.contains("a recording set is a directory holding recordings.yaml"), "{stderr}");
+    let data = set(dir.path(), "one", "a.csv");
+    let rows: String = (0..3).map(|k| format!("{},{}\n", 0.1 * k as f64, 1.0 - 0.1 * k as f64)).collect();
+    std::fs::write(data.join("a.csv"), format!("t,x\n{rows}")).unwrap();
+    let stderr = fails(&["diagnose", "--data", s(&data), "--patch", s(&osc)], 2);
+    assert!(stderr.contains(&format!("{}: only 3 samples", data.join("a.csv").display())), "{stderr}");
+    let rows: String = (0..20).map(|k| format!("{},{}\n", 0.1 * k as f64, 1.0 - 0.01 * k as f64)).collect();
+    std::fs::write(data.join("a.csv"), format!("t,x\n{rows}")).unwrap();
+    let nowhere = dir.path().join("no-catalogue");
+    let stderr = fails(&["diagnose", "--data", s(&data), "--patch", s(&osc), "--catalogue", s(&nowhere)], 2);
+    assert!(stderr.contains(&format!("{}: cannot read the catalogue directory", nowhere.display())), "{stderr}");
+    assert!(!stderr.contains(":1:1"), "{stderr}");
 }
 
 /// A recording set in `dir/name` whose one run's `file:` is `file`.

@@ -165,7 +165,7 @@ pub struct Catalogue {
 impl Catalogue {
     /// Every `*.yaml` in `dir`, each a hypothesis mod; every malformed one is reported.
     pub fn load(dir: &Path) -> Result<Catalogue, Diagnostics> {
-        let here = Location::file_start(dir);
+        let here = Location::file(dir);
         let entries = std::fs::read_dir(dir).map_err(|e| {
             Diagnostic::new(here, format!("cannot read the catalogue directory: {e}"))
                 .help("name it with --catalogue DIR (default: hypotheses/ beside the patch)")

@@ -100,7 +100,17 @@ pub fn valid_name(name: &str) -> bool {
 
 impl Manifest {
     pub fn load(path: &Path) -> Result<Manifest, Diagnostics> {
-        let text = read_text(path, "the manifest", TEXT_LIMIT)?;
+        let text = read_text(path, "the manifest", TEXT_LIMIT).map_err(|mut d| {
+            // A directory named as a recording set that holds none.
+            if !path.exists() && path.parent().is_some_and(Path::is_dir) {
+                d.help = Some(
+                    "a recording set is a directory holding recordings.yaml (the runs, their inputs and \
+                     channels) and one CSV per run: docs/diagnosis.md; `patchboard synth` makes one"
+                        .into(),
+                );
+            }
+            d
+        })?;
         Self::parse(&text, path)
     }
 

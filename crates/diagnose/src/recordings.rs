@@ -413,7 +413,7 @@ fn read_csv(path: &Path, commands: &[&str], named_at: &Location) -> Result<Colum
     let (header, ti) = header(&mut rdr, commands, &at)?;
     let (t, mut data) = rows(&mut rdr, &header, ti, &at)?;
     if t.len() < 10 {
-        return Err(err(1, format!("only {} samples: a run needs at least 10", t.len())));
+        return Err(err(0, format!("only {} samples: a run needs at least 10", t.len())));
     }
     let mut channels = BTreeMap::new();
     let mut columns = BTreeMap::new();

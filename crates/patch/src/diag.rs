@@ -4,7 +4,8 @@ use std::fmt;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
-/// A place in a source file (1-based line and column).
+/// A place in a source file (1-based line and column; a line of 0 is the file as a whole, a
+/// column of 0 the line as a whole).
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct Location {
     pub file: Arc<PathBuf>,
@@ -21,11 +22,20 @@ impl Location {
     pub fn file_start(file: &Path) -> Self {
         Location { file: Arc::new(file.to_path_buf()), line: 1, column: 1 }
     }
+
+    /// A file (or directory) with no place inside it to point at: one that cannot be read.
+    pub fn file(file: &Path) -> Self {
+        Location { file: Arc::new(file.to_path_buf()), line: 0, column: 0 }
+    }
 }
 
 impl fmt::Display for Location {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "{}:{}:{}", self.file.display(), self.line, self.column)
+        match (self.line, self.column) {
+            (0, _) => write!(f, "{}", self.file.display()),
+            (line, 0) => write!(f, "{}:{line}", self.file.display()),
+            (line, column) => write!(f, "{}:{line}:{column}", self.file.display()),
+        }
     }
 }
 

@@ -23,11 +23,11 @@ pub fn read_named(path: &Path, what: &str, limit: u64, named_at: &Location) -> R
 }
 
 fn read(path: &Path, what: &str, limit: u64, named_at: Option<&Location>) -> Result<String, Diagnostic> {
-    // A problem with the file as a whole: where it is named, if it is, else at its start.
+    // A problem with the file as a whole: where it is named, if it is, else the file itself.
     let whole = |message: String, help: &str| {
         let (at, subject) = match named_at {
             Some(at) => (at.clone(), format!("{what} {}", path.display())),
-            None => (Location::file_start(path), what.to_string()),
+            None => (Location::file(path), what.to_string()),
         };
         Diagnostic::new(at, message.replace("{}", &subject)).help(help)
     };

@@ -16,7 +16,8 @@ the CLI's summary prints.
 
 Errors: a bad patch, mod, setting or recording set raises :class:`PatchError` (a
 ``ValueError``) whose message is the located diagnostics the CLI prints, and whose
-``diagnostics`` lists them (file, line, column, component, message, help); a run or diagnosis
+``diagnostics`` lists them (file, line, column, component, message, help; a line of 0 is the
+file as a whole, one that cannot be read); a run or diagnosis
 that fails raises :class:`RunError`.
 """
 
