@@ -39,14 +39,17 @@ fn a_slow_thermometer_is_a_lag_of_a_second_not_a_heater_with_a_mass() {
 }
 
 /// The heater 15 % weak, its on/off state recorded beside the thermometer over 400 s of limit
-/// cycles. A small error in the cycle's period puts the heater's edges out of step by the end
-/// of a run, and least squares then prefers a fit that stops the cycle (the thermometer pot
-/// psx at 0.13 for 0.5): it tripled the thermometer's error, 1.70 % → 5.19 %, and that residual,
-/// independent of the model's signals, was judged coloured noise of 5.11 %, so the verdict
-/// named the pot (ambiguous with another). No noise is larger than what some fit leaves (here
-/// 1.47 %): judged so, the verdict is *not explained*.
+/// cycles (15 a run). A small error in the cycle's period puts the heater's edges out of step
+/// by the end of a run: the misfit along the heater's power has a valley for every period
+/// slipped, and the scan of the whole record found s_P at its bound, 0.5; least squares then
+/// preferred a fit that stops the cycle (the thermometer pot psx at 0.13 for 0.5), and the
+/// verdict was *not explained*. Scanned over a growing horizon (`horizon.rs`: the first 53 s,
+/// then 107, 213 s, then the whole), the heater is found. Without it in the catalogue, the fit
+/// that stops the cycle tripled the thermometer's error, 1.70 % → 5.11 %, and that residual,
+/// independent of the model's signals, was judged coloured noise of 5.11 %; no noise is larger
+/// than what some fit leaves (here 1.48 %), and the verdict is *not explained*.
 #[test]
-fn a_fit_that_stops_the_cycle_is_no_finding_when_another_fit_leaves_less() {
+fn a_heater_weak_over_many_limit_cycles_is_found_by_a_scan_over_a_growing_horizon() {
     let dir = root().join("examples/textbook/thermostat");
     let patch = root().join("examples/textbook/thermostat.yaml");
     let manifest =
@@ -63,6 +66,19 @@ fn a_fit_that_stops_the_cycle_is_no_finding_when_another_fit_leaves_less() {
     let set = synth(&hidden, &manifest, &rig).expect("synth");
     let auto = Nuisances { offsets: Offsets::Auto, drift: Drift::Auto };
     let d = run_on(&load(&patch, &[], &[]), &set, &dir.join("hypotheses"), auto);
+    assert_eq!(d.verdict, Verdict::Discrepancy, "{:?}", super::causes(&d));
+    let found = &d.causes[0];
+    assert_eq!(found.hypothesis.id, "heater_power", "{:?}", super::causes(&d));
+    let (value, (lo, hi)) = (found.values[0], found.intervals[0]);
+    assert!((value - 0.85).abs() < 0.005 && lo <= 0.85 && 0.85 <= hi, "{value} ({lo} … {hi})");
+    // The catalogue without the heater's power.
+    let without = tempfile::tempdir().unwrap();
+    for f in std::fs::read_dir(dir.join("hypotheses")).unwrap().map(|e| e.unwrap().path()) {
+        if f.file_name().is_some_and(|n| n != "heater_power.yaml") {
+            std::fs::copy(&f, without.path().join(f.file_name().unwrap())).unwrap();
+        }
+    }
+    let d = run_on(&load(&patch, &[], &[]), &set, without.path(), auto);
     assert_eq!(d.verdict, Verdict::Unexplained, "{:?}", super::causes(&d));
     let ts = &d.noise_estimates["Ts"];
     assert!(ts.bounded_by.as_ref().is_some_and(|(_, left)| *left < 0.5 * ts.residual), "{ts:?}");

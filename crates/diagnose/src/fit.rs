@@ -9,6 +9,7 @@
 //! with others unseen, or nothing fitted depends on it: `identified.rs`) has the interval
 //! −∞ … ∞; one not refined (scanned only) has NaN.
 
+use crate::horizon;
 use crate::model::{Model, SimError};
 use crate::nuisance::{Found, Nuisances, Offsets, Residuals};
 use crate::optimise::{self, LeastSquares};
@@ -97,6 +98,9 @@ pub fn fit(model: &Model, ctx: Context, start: Option<&[f64]>, patience: usize) 
     if model.params().is_empty() {
         return finish(model, ctx, &[], None);
     }
+    // Unstarted on records of many cycles, from the better of the two scans (`horizon.rs`).
+    let scanned = (start.is_none() && horizon::cycling(ctx.runs)).then(|| scan_point(model, ctx, None));
+    let start = scanned.as_deref().or(start);
     let Some(o) = optimise::minimise(&Posed { model, ctx }, &model.neutral(), start, patience) else {
         return Err(unstarted(model));
     };
@@ -153,8 +157,35 @@ pub fn scan_only(model: &Model, ctx: Context, also: Option<&[f64]>) -> Result<Fi
         return finish(model, ctx, &[], None);
     }
     let also = also.map(|v| model.complete(v));
-    let values = optimise::scan(&Posed { model, ctx }, &model.neutral(), also.as_deref());
-    finish(model, ctx, &values, None)
+    finish(model, ctx, &scan_point(model, ctx, also.as_deref()), None)
+}
+
+/// The best point of the scan of the whole records (and of `also`); where some run holds many
+/// cycles, the point a scan over a growing horizon finds instead if it fits the whole records
+/// better (`horizon.rs`).
+fn scan_point(model: &Model, ctx: Context, also: Option<&[f64]>) -> Vec<f64> {
+    let posed = Posed { model, ctx };
+    let values = optimise::scan(&posed, &model.neutral(), also);
+    let cost = |v: &[f64]| posed.residuals(v).map_or(f64::INFINITY, |r| r.norm_squared());
+    match scan_growing(model, ctx, also) {
+        Some(v) if cost(&v) < cost(&values) => v,
+        _ => values,
+    }
+}
+
+/// Where some run holds many cycles, the point a scan over a growing horizon finds: the scan
+/// on the first part of every run, then Levenberg–Marquardt as the horizon doubles; `None` for
+/// a set of few cycles, or where a part cannot be simulated.
+fn scan_growing(model: &Model, ctx: Context, also: Option<&[f64]>) -> Option<Vec<f64>> {
+    let (mut share, mut values) = (horizon::first_share(ctx.runs)?, None);
+    while share < 1.0 {
+        let runs: Vec<Measured> = ctx.runs.iter().map(|r| horizon::prefix(r, share)).collect();
+        let problem = Posed { model, ctx: Context { runs: &runs, ..ctx } };
+        let start = values.unwrap_or_else(|| optimise::scan(&problem, &model.neutral(), also));
+        values = Some(optimise::descend(&problem, &model.neutral(), Some(&start), 4)?.values());
+        share *= 2.0;
+    }
+    values
 }
 
 /// The Gauss–Newton point from the neutral values, physical units: each parameter stepped once

@@ -32,6 +32,7 @@ pub mod experiment;
 pub mod extended;
 pub mod fit;
 mod grow;
+pub mod horizon;
 pub mod identified;
 mod jacobian;
 pub mod judge;

@@ -419,7 +419,9 @@ impl Model {
         let sims: Vec<Read> = runs
             .par_iter()
             .map(|r| {
-                let (settings, lags, key) = self.split(values, Some(&r.name));
+                let (settings, lags, mut key) = self.split(values, Some(&r.name));
+                // A run's first part alone (`horizon.rs`) is another simulation than the whole.
+                key.push(r.t.len() as u64);
                 let k = (self.signature.clone(), r.name.clone(), key);
                 if let Some(g) = self.cache.get(&k) {
                     return Ok((g, lags));
