@@ -124,3 +124,44 @@ fn values_the_patch_refuses_inside_a_range_are_reported() {
     let (_, why) = d.refused.iter().find(|(h, _)| h == "sensor_lag").expect("sensor_lag's refusal reported");
     assert!(why.starts_with("at sl_scale = ") && why.contains("`psx`") && why.contains("outside [0, 1]"), "{why}");
 }
+
+/// The same heater over the first 50 s of each run (its warm-up alone): the lag on the
+/// heater's on/off channel is fitted at its bound (a fiftieth of a run, 1 s), where the
+/// linearised leave-one-run-out step, unbounded, left the box by orders of magnitude and the
+/// ranking printed a held-out error of 3.96·10⁹ of full scale. A refit stays within the box,
+/// and so does its linearisation: every row's error is of the order of the patch's own.
+#[test]
+fn a_lag_fitted_at_its_bound_is_held_out_within_its_range() {
+    let dir = root().join("examples/textbook/thermostat");
+    let patch = root().join("examples/textbook/thermostat.yaml");
+    let mut manifest =
+        Manifest::load(&root().join("tests/data/thermostat/runs-heater.yaml")).unwrap_or_else(|d| panic!("{d}"));
+    for r in &mut manifest.runs {
+        r.duration = Some(50.0);
+    }
+    let hidden = load(&patch, &[dir.join("hypotheses/heater_power.yaml")], &[("hp_scale".into(), "0.85".into())]);
+    let rig = SynthOptions {
+        noise: 0.005,
+        bits: Some(12),
+        offset_spread: BTreeMap::from([("Ts".to_string(), 0.5)]),
+        rate: 2.0,
+        seed: 2,
+        ..SynthOptions::default()
+    };
+    let set = synth(&hidden, &manifest, &rig).expect("synth");
+    let auto = Nuisances { offsets: Offsets::Auto, drift: Drift::Auto };
+    let d = run_on(&load(&patch, &[], &[]), &set, &dir.join("hypotheses"), auto);
+    assert_eq!(super::causes(&d), ["heater_power"]);
+    let lag = d.ranking.iter().find(|r| r.hypothesis.id == "lag_heater").expect("ranked");
+    let (lo, hi) = (lag.hypothesis.params[0].lo, lag.hypothesis.params[0].hi);
+    assert!(lag.fit.values[0] >= hi - 1e-9 * (hi - lo), "at its bound: {:?}", lag.fit.values);
+    let patch_as_is = patchboard_diagnose::fit::mean(&d.baseline_holdout);
+    for r in &d.ranking {
+        assert!(
+            r.holdout.is_finite() && r.holdout < 2.0 * patch_as_is,
+            "{}: {} ({patch_as_is})",
+            r.hypothesis.id,
+            r.holdout
+        );
+    }
+}

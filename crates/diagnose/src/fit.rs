@@ -337,9 +337,10 @@ pub fn holdout(model: &Model, ctx: Context, start: &[f64]) -> Result<BTreeMap<St
 }
 
 /// Leave-one-run-out, linearised at the all-runs optimum: the refit without run i is one
-/// Gauss–Newton step, Δᵢ = −(J₋ᵢᵀJ₋ᵢ)⁻¹J₋ᵢᵀr₋ᵢ, and run i's residuals move by JᵢΔᵢ. No
-/// simulation; close to the exact refit near the optimum. Mean over channels of the RMS.
-pub fn holdout_linear(fit: &Fit, channels: &[String], ctx: Context) -> f64 {
+/// Gauss–Newton step, Δᵢ = −(J₋ᵢᵀJ₋ᵢ)⁻¹J₋ᵢᵀr₋ᵢ, shortened to stay within the parameters'
+/// `bounds` as a refit does, and run i's residuals move by JᵢΔᵢ. No simulation; close to the
+/// exact refit near the optimum. Mean over channels of the RMS.
+pub fn holdout_linear(fit: &Fit, channels: &[String], ctx: Context, bounds: &[(f64, f64)]) -> f64 {
     let Some(j) = &fit.jac else { return mean(&fit.nrmse) };
     let runs = ctx.runs.len();
     if runs < 2 || fit.r.len() != j.nrows() {
@@ -360,7 +361,7 @@ pub fn holdout_linear(fit: &Fit, channels: &[String], ctx: Context) -> f64 {
     let mut acc: BTreeMap<String, (f64, usize)> = BTreeMap::new();
     for i in 0..runs {
         let rows: Vec<usize> = (0..fit.r.len()).filter(|&k| fit.rows[k] == i).collect();
-        for (k, moved) in rows.iter().zip(held_out_linear(fit, j, i, &rows).iter()) {
+        for (k, moved) in rows.iter().zip(held_out_linear(fit, j, (i, &rows), bounds).iter()) {
             let e = acc.entry(row_channel[*k].1.clone()).or_default();
             e.0 += moved * moved;
             e.1 += 1;
@@ -371,9 +372,9 @@ pub fn holdout_linear(fit: &Fit, channels: &[String], ctx: Context) -> f64 {
 
 /// Run `i`'s residuals (its `rows`) after the linearised refit without it: the parameters the
 /// other runs see stepped by Δᵢ = −(J₋ᵢᵀJ₋ᵢ)⁻¹J₋ᵢᵀr₋ᵢ, then the run's own (per-run initial
-/// states, which nothing else sees) by one Gauss–Newton step on its own residuals. Unmoved when
-/// a step is singular.
-fn held_out_linear(fit: &Fit, j: &DMatrix<f64>, i: usize, rows: &[usize]) -> DVector<f64> {
+/// states, which nothing else sees) by one Gauss–Newton step on its own residuals, each step
+/// shortened to end within `bounds`. Unmoved when a step is singular.
+fn held_out_linear(fit: &Fit, j: &DMatrix<f64>, (i, rows): (usize, &[usize]), bounds: &[(f64, f64)]) -> DVector<f64> {
     let keep: Vec<usize> = (0..fit.r.len()).filter(|&k| fit.rows[k] != i).collect();
     let jt = DMatrix::from_fn(keep.len(), j.ncols(), |a, b| j[(keep[a], b)]);
     let rt = DVector::from_iterator(keep.len(), keep.iter().map(|&k| fit.r[k]));
@@ -382,7 +383,9 @@ fn held_out_linear(fit: &Fit, j: &DMatrix<f64>, i: usize, rows: &[usize]) -> DVe
     let mut ri = DVector::from_iterator(rows.len(), rows.iter().map(|&k| fit.r[k]));
     let step = |jm: &DMatrix<f64>, r: &DVector<f64>, cols: &[usize]| -> Option<DVector<f64>> {
         let js = jm.select_columns(cols);
-        (js.transpose() * &js).try_inverse().map(|m| -(m * js.transpose() * r))
+        let d = (js.transpose() * &js).try_inverse().map(|m| -(m * js.transpose() * r))?;
+        let share = within(&fit.values, bounds, cols, &d);
+        Some(d * share)
     };
     if let Some(d) = step(&jt, &rt, &seen) {
         ri += ji.select_columns(&seen) * d;
@@ -394,6 +397,20 @@ fn held_out_linear(fit: &Fit, j: &DMatrix<f64>, i: usize, rows: &[usize]) -> DVe
         }
     }
     ri
+}
+
+/// The largest share of the step `d` (along the parameters `cols`) from `values`, at most the
+/// whole, that keeps every parameter within its `bounds` (where they are known).
+fn within(values: &[f64], bounds: &[(f64, f64)], cols: &[usize], d: &DVector<f64>) -> f64 {
+    let mut share: f64 = 1.0;
+    for (&c, &dc) in cols.iter().zip(d.iter()) {
+        let (Some(&v), Some(&(lo, hi))) = (values.get(c), bounds.get(c)) else { continue };
+        let room = if dc > 0.0 { hi - v } else { v - lo };
+        if dc != 0.0 && room.max(0.0) < dc.abs() * share {
+            share = room.max(0.0) / dc.abs();
+        }
+    }
+    share
 }
 
 /// The error on the validation runs, which the fit never saw, of `model` at `values` (fitted to

@@ -112,7 +112,8 @@ impl Search<'_> {
     /// are any (one simulation of them), else leave-one-run-out linearised at the fit.
     pub fn ranked_holdout(&self, m: &Model, f: &Fit, ctx: Context) -> f64 {
         if ctx.validation.is_empty() {
-            holdout_linear(f, &self.channels, ctx)
+            let bounds: Vec<(f64, f64)> = m.params().iter().map(|p| (p.lo, p.hi)).collect();
+            holdout_linear(f, &self.channels, ctx, &bounds)
         } else {
             crate::fit::validation_error(m, ctx, &f.values).map_or(f64::NAN, |e| mean(&e))
         }
