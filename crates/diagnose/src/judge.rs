@@ -172,7 +172,7 @@ fn why_not(r: &crate::diagnosis::Ranked, baseline_holdout: f64) -> String {
             );
         }
         if !(lo.is_finite() && hi.is_finite()) {
-            return "it was only scanned, not refined: it ranked below the best of its family, so it has no interval"
+            return "it was only scanned, not refined (only the best of the catalogue and of the pots by their scans are fitted: `refined`, `refined_pots`), so it has no interval"
                 .into();
         }
         if *lo <= p.neutral && p.neutral <= *hi {

@@ -202,7 +202,10 @@ pub fn verdict_text(d: &Diagnosis, patch: &Patch) -> String {
         );
     }
     for b in d.at_bound.iter().filter(|_| d.verdict != Verdict::Unexplained) {
-        let _ = write!(s, " {b}: the catalogue's range is the likely limit of the fit.");
+        let _ = write!(
+            s,
+            " {b}: where that end is no physical limit, a wider range may fit better; where it is one, this form of the effect is what limits the fit."
+        );
     }
     let coloured: Vec<&str> =
         d.noise_estimates.iter().filter(|(_, n)| n.source == NoiseSource::Coloured).map(|(c, _)| c.as_str()).collect();
