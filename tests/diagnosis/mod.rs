@@ -12,6 +12,7 @@ mod found;
 mod jacobian;
 mod oscillator;
 mod pots;
+mod relay;
 mod rig;
 mod rlc;
 mod servo;

@@ -83,6 +83,9 @@ impl LeastSquares for Posed<'_> {
         }
         self.residuals(values).map(|r| r.norm_squared())
     }
+    fn jumps(&self) -> bool {
+        horizon::jumping(self.ctx.runs)
+    }
     fn scanned(&self) -> usize {
         // A patch fitted alone (its calibration) is scanned whole.
         match self.model.hypothesis_params() {
@@ -102,6 +105,19 @@ pub fn fit(model: &Model, ctx: Context, start: Option<&[f64]>, patience: usize) 
     let scanned = (start.is_none() && horizon::cycling(ctx.runs)).then(|| scan_point(model, ctx, None));
     let start = scanned.as_deref().or(start);
     let Some(o) = optimise::minimise(&Posed { model, ctx }, &model.neutral(), start, patience) else {
+        return Err(unstarted(model));
+    };
+    finish(model, ctx, &o.values, o.jacobian)
+}
+
+/// [`fit`] from a scan's point (`optimise::minimise_from_scan`): where Levenberg–Marquardt
+/// stops within a chord's width of it, central chords look for a slope the forward one cannot
+/// see (a recorded channel that jumps).
+pub fn fit_from_scan(model: &Model, ctx: Context, start: &[f64], patience: usize) -> Result<Fit, SimError> {
+    if model.params().is_empty() {
+        return finish(model, ctx, &[], None);
+    }
+    let Some(o) = optimise::minimise_from_scan(&Posed { model, ctx }, &model.neutral(), start, patience) else {
         return Err(unstarted(model));
     };
     finish(model, ctx, &o.values, o.jacobian)
@@ -182,7 +198,7 @@ fn scan_growing(model: &Model, ctx: Context, also: Option<&[f64]>) -> Option<Vec
         let runs: Vec<Measured> = ctx.runs.iter().map(|r| horizon::prefix(r, share)).collect();
         let problem = Posed { model, ctx: Context { runs: &runs, ..ctx } };
         let start = values.unwrap_or_else(|| optimise::scan(&problem, &model.neutral(), also));
-        values = Some(optimise::descend(&problem, &model.neutral(), Some(&start), 4)?.values());
+        values = Some(optimise::descend_from_scan(&problem, &model.neutral(), &start, 4)?.values());
         share *= 2.0;
     }
     values

@@ -70,6 +70,23 @@ pub fn cycling(runs: &[Measured]) -> bool {
     most_cycles(runs) >= MANY
 }
 
+/// Whether some channel of some run of `runs` jumps: a change from one sample to the next of
+/// more than a twentieth of the channel's range and ten times its noise (from the median of
+/// its first differences) — a relay's output, a thermostat's state, recorded.
+pub fn jumping(runs: &[Measured]) -> bool {
+    runs.iter().flat_map(|r| r.channels.values()).any(|x| {
+        let mut d: Vec<f64> = x.windows(2).map(|w| (w[1] - w[0]).abs()).collect();
+        if d.len() < 2 {
+            return false;
+        }
+        let (lo, hi) = x.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(*v), b.max(*v)));
+        let most = d.iter().copied().fold(0.0, f64::max);
+        d.sort_by(f64::total_cmp);
+        let noise = 1.4826 * d[d.len() / 2] / std::f64::consts::SQRT_2;
+        most > (0.05 * (hi - lo)).max(10.0 * noise) && hi > lo
+    })
+}
+
 /// The share of every run the first horizon takes (about [`FIRST`] cycles of the run that
 /// holds the most, at least a sixteenth: four horizons at most before the whole), or `None`
 /// where no run holds [`MANY`] cycles.
@@ -127,7 +144,22 @@ mod tests {
     }
 
     #[test]
-    fn a_prefix_keeps_the_first_samples_of_every_column() {
+    fn a_relay_output_jumps_and_a_noisy_or_fast_smooth_signal_does_not() {
+        let relay = noisy(|i| if (i as usize / 20).is_multiple_of(2) { 1.0 } else { -1.0 }, 600, 0.005);
+        let sine = noisy(|i| (std::f64::consts::TAU * i / 40.0).sin(), 600, 0.02);
+        let ramp = noisy(|i| (i / 30.0).min(1.0), 600, 0.0);
+        let run = |x: Vec<f64>| {
+            let mut r = measured((0..x.len()).map(|i| i as f64 * 0.01).collect());
+            r.channels.insert("x".into(), x);
+            r
+        };
+        assert!(jumping(&[run(relay)]));
+        assert!(!jumping(&[run(sine)]));
+        assert!(!jumping(&[run(ramp)]), "a ramp of 30 samples is no jump");
+    }
+
+    /// A run of no channels sampled at `t`.
+    fn measured(t: Vec<f64>) -> Measured {
         let at = patchboard_patch::Location::file(std::path::Path::new("r.csv"));
         let spec = crate::manifest::RunSpec {
             name: "r".into(),
@@ -137,14 +169,20 @@ mod tests {
             role: Default::default(),
             location: at,
         };
-        let r = Measured {
+        Measured {
             name: "r".into(),
             spec,
             file: "r.csv".into(),
-            t: (0..100).map(|i| i as f64 * 0.5).collect(),
-            channels: [("x".to_string(), (0..100).map(f64::from).collect())].into(),
+            t,
+            channels: BTreeMap::new(),
             columns: BTreeMap::new(),
-        };
+        }
+    }
+
+    #[test]
+    fn a_prefix_keeps_the_first_samples_of_every_column() {
+        let mut r = measured((0..100).map(|i| i as f64 * 0.5).collect());
+        r.channels.insert("x".into(), (0..100).map(f64::from).collect());
         // A quarter of 49.5 s: the samples to 12.375 s.
         let p = prefix(&r, 0.25);
         assert_eq!(p.t.len(), 25);

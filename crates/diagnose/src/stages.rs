@@ -6,7 +6,7 @@
 use crate::catalogue::{choice_prior, Effect, Hypothesis};
 use crate::diagnosis::Options;
 use crate::diagnosis::Ranked;
-use crate::fit::{finish, fit, holdout_linear, linear_point, mean, scan_only, Fit};
+use crate::fit::{finish, fit, fit_from_scan, holdout_linear, linear_point, mean, scan_only, Fit};
 use crate::model::{Model, ModelOptions, SimError};
 use crate::nuisance::Context;
 use crate::recordings::RecordingSet;
@@ -269,7 +269,7 @@ impl Search<'_> {
                     self.opts.strategy.refined
                 };
                 let promising = rank < most && scan.bic < baseline.bic - threshold;
-                let f = if promising || h.is_measurement() { fit(&m, ctx, Some(&scan.values), 4)? } else { scan };
+                let f = if promising || h.is_measurement() { fit_from_scan(&m, ctx, &scan.values, 4)? } else { scan };
                 self.tick(&format!("fitted {}", h.id));
                 let ho = self.ranked_holdout(&m, &f, ctx);
                 Ok((Ranked { hypothesis: h, delta_bic: f.bic - baseline.bic, holdout: ho, fit: f }, m))
