@@ -298,19 +298,19 @@ impl Search<'_> {
 fn at_bound(causes: &[Finding]) -> Vec<String> {
     causes
         .iter()
-        .flat_map(|f| f.params().map(move |(p, v, _)| (f.hypothesis.id.as_str(), p, v)))
+        .flat_map(|f| f.params().map(move |(p, v, _)| (&f.hypothesis, p, v)))
         .filter(|(_, p, v)| {
             let span = (p.hi - p.lo).abs().max(1e-300);
             let on = (v - p.lo).abs() <= 1e-3 * span || (p.hi - v).abs() <= 1e-3 * span;
             on && (v - p.neutral).abs() > 1e-3 * span
         })
-        .map(|(id, p, v)| {
+        .map(|(h, p, v)| {
             let (lo, hi) = (crate::numbers::sig(p.lo), crate::numbers::sig(p.hi));
-            format!(
-                "{id}'s {} = {} sits on the end of its declared range [{lo}, {hi}]",
-                p.symbol,
-                crate::numbers::sig(v)
-            )
+            let range = match h.effect {
+                Effect::Pots(_) => "range (a freed pot's: from 0 to three times its setting, at most 1)",
+                _ => "declared range",
+            };
+            format!("{}'s {} = {} sits on the end of its {range} [{lo}, {hi}]", h.id, p.symbol, crate::numbers::sig(v))
         })
         .collect()
 }

@@ -204,8 +204,9 @@ pub fn describe(symptoms: &[ChannelSymptoms], noise: &BTreeMap<String, f64>, sca
                 m.map_or("nothing".to_string(), |(_, mp)| format!("only {mp:.3} {u}"))
             )),
             (Some((fq, pp)), sim) if pp > 4.0 * floor * fs && sim.is_none_or(|(_, sp)| pp > 2.5 * sp) => out.push(format!(
-                "{}: the recording oscillates at {fq:.1} Hz ({pp:.3} {u} peak-to-peak) in the steady phase; the simulation does not.",
-                s.channel
+                "{}: the recording oscillates at {fq:.1} Hz ({pp:.3} {u} peak-to-peak) in the steady phase; the simulation {}.",
+                s.channel,
+                sim.map_or("does not".to_string(), |(sf, sp)| format!("only at {sf:.1} Hz ({sp:.3} {u})"))
             )),
             _ => {}
         }
