@@ -110,9 +110,9 @@ pub fn fit(model: &Model, ctx: Context, start: Option<&[f64]>, patience: usize) 
     finish(model, ctx, &o.values, o.jacobian)
 }
 
-/// [`fit`] from a scan's point (`optimise::minimise_from_scan`): where Levenberg–Marquardt
-/// stops within a chord's width of it, central chords look for a slope the forward one cannot
-/// see (a recorded channel that jumps).
+/// [`fit`] from a scan's point (`optimise::minimise_from_scan`): where a recorded channel
+/// jumps, central chords look, once Levenberg–Marquardt stops, for a slope the forward one
+/// cannot see.
 pub fn fit_from_scan(model: &Model, ctx: Context, start: &[f64], patience: usize) -> Result<Fit, SimError> {
     if model.params().is_empty() {
         return finish(model, ctx, &[], None);
@@ -130,6 +130,8 @@ pub fn fit_values(model: &Model, ctx: Context, start: Option<&[f64]>, patience: 
     if model.params().is_empty() {
         return Ok(model.complete(&[]));
     }
+    let scanned = (start.is_none() && horizon::cycling(ctx.runs)).then(|| scan_point(model, ctx, None));
+    let start = scanned.as_deref().or(start);
     match optimise::descend(&Posed { model, ctx }, &model.neutral(), start, patience) {
         Some(d) => Ok(model.complete(&d.values())),
         None => Err(unstarted(model)),
@@ -353,8 +355,8 @@ pub fn holdout(model: &Model, ctx: Context, start: &[f64]) -> Result<BTreeMap<St
 }
 
 /// Leave-one-run-out, linearised at the all-runs optimum: the refit without run i is one
-/// Gauss–Newton step, Δᵢ = −(J₋ᵢᵀJ₋ᵢ)⁻¹J₋ᵢᵀr₋ᵢ, shortened to stay within the parameters'
-/// `bounds` as a refit does, and run i's residuals move by JᵢΔᵢ. No simulation; close to the
+/// Gauss–Newton step, Δᵢ = −(J₋ᵢᵀJ₋ᵢ)⁻¹J₋ᵢᵀr₋ᵢ, each parameter's part cut to stay within its
+/// `bounds` as a refit's is, and run i's residuals move by JᵢΔᵢ. No simulation; close to the
 /// exact refit near the optimum. Mean over channels of the RMS.
 pub fn holdout_linear(fit: &Fit, channels: &[String], ctx: Context, bounds: &[(f64, f64)]) -> f64 {
     let Some(j) = &fit.jac else { return mean(&fit.nrmse) };
@@ -388,8 +390,8 @@ pub fn holdout_linear(fit: &Fit, channels: &[String], ctx: Context, bounds: &[(f
 
 /// Run `i`'s residuals (its `rows`) after the linearised refit without it: the parameters the
 /// other runs see stepped by Δᵢ = −(J₋ᵢᵀJ₋ᵢ)⁻¹J₋ᵢᵀr₋ᵢ, then the run's own (per-run initial
-/// states, which nothing else sees) by one Gauss–Newton step on its own residuals, each step
-/// shortened to end within `bounds`. Unmoved when a step is singular.
+/// states, which nothing else sees) by one Gauss–Newton step on its own residuals, each cut to
+/// end within `bounds`. Unmoved when a step is singular.
 fn held_out_linear(fit: &Fit, j: &DMatrix<f64>, (i, rows): (usize, &[usize]), bounds: &[(f64, f64)]) -> DVector<f64> {
     let keep: Vec<usize> = (0..fit.r.len()).filter(|&k| fit.rows[k] != i).collect();
     let jt = DMatrix::from_fn(keep.len(), j.ncols(), |a, b| j[(keep[a], b)]);
@@ -400,8 +402,7 @@ fn held_out_linear(fit: &Fit, j: &DMatrix<f64>, (i, rows): (usize, &[usize]), bo
     let step = |jm: &DMatrix<f64>, r: &DVector<f64>, cols: &[usize]| -> Option<DVector<f64>> {
         let js = jm.select_columns(cols);
         let d = (js.transpose() * &js).try_inverse().map(|m| -(m * js.transpose() * r))?;
-        let share = within(&fit.values, bounds, cols, &d);
-        Some(d * share)
+        Some(within(&fit.values, bounds, cols, d))
     };
     if let Some(d) = step(&jt, &rt, &seen) {
         ri += ji.select_columns(&seen) * d;
@@ -415,18 +416,15 @@ fn held_out_linear(fit: &Fit, j: &DMatrix<f64>, (i, rows): (usize, &[usize]), bo
     ri
 }
 
-/// The largest share of the step `d` (along the parameters `cols`) from `values`, at most the
-/// whole, that keeps every parameter within its `bounds` (where they are known).
-fn within(values: &[f64], bounds: &[(f64, f64)], cols: &[usize], d: &DVector<f64>) -> f64 {
-    let mut share: f64 = 1.0;
-    for (&c, &dc) in cols.iter().zip(d.iter()) {
-        let (Some(&v), Some(&(lo, hi))) = (values.get(c), bounds.get(c)) else { continue };
-        let room = if dc > 0.0 { hi - v } else { v - lo };
-        if dc != 0.0 && room.max(0.0) < dc.abs() * share {
-            share = room.max(0.0) / dc.abs();
+/// The step `d` (along the parameters `cols`) from `values` with each parameter's part cut to
+/// end within its `bounds` (where they are known), as a refit clamps each.
+fn within(values: &[f64], bounds: &[(f64, f64)], cols: &[usize], mut d: DVector<f64>) -> DVector<f64> {
+    for (&c, dc) in cols.iter().zip(d.iter_mut()) {
+        if let (Some(&v), Some(&(lo, hi))) = (values.get(c), bounds.get(c)) {
+            *dc = (v + *dc).clamp(lo.min(v), hi.max(v)) - v;
         }
     }
-    share
+    d
 }
 
 /// The error on the validation runs, which the fit never saw, of `model` at `values` (fitted to

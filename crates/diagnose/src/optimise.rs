@@ -319,11 +319,24 @@ fn descend_with<'a, P: LeastSquares>(
     b.set_params(&u0);
     let ftol = resolution(b.r.as_ref()?.len());
     let lm = LevenbergMarquardt::new().with_patience(patience).with_stepbound(0.5).with_ftol(ftol);
-    let mut b = lm.minimize(b).0;
+    let mut b = descent(&lm, b);
     if probe && problem.jumps() && b.unstick() {
-        b = lm.minimize(b).0;
+        // The chord that read no slope is not to be kept.
+        *b.chord.get_mut().unwrap_or_else(|p| p.into_inner()) = None;
+        b = descent(&lm, b);
     }
     Some(Descent(b))
+}
+
+/// Levenberg–Marquardt from `b`'s point; where it ends on a point that cannot be evaluated
+/// (the crate stops there), back at the point it started from.
+fn descent<'a, P: LeastSquares>(lm: &LevenbergMarquardt<f64>, b: Boxed<'a, P>) -> Boxed<'a, P> {
+    let (u, r) = (b.u.clone(), b.r.clone());
+    let mut b = lm.clone().minimize(b).0;
+    if b.r.is_none() {
+        (b.u, b.r) = (u, r);
+    }
+    b
 }
 
 /// Rounds of central chords at most, each a Gauss–Newton step lengthened while it pays.
@@ -350,7 +363,7 @@ impl<P: LeastSquares> Boxed<'_, P> {
                 let Some(r) = self.eval(&u) else { break };
                 let c = r.norm_squared();
                 let floor = best.as_ref().map_or(c0 * (1.0 - RESOLVED / r0.len().max(1) as f64), |b| b.1);
-                if c >= floor {
+                if c.is_nan() || c >= floor {
                     break;
                 }
                 best = Some((u, c, r));

@@ -26,7 +26,8 @@ class PatchError(PatchboardError, ValueError):
     The message is the located diagnostics as the CLI prints them
     (``error: FILE:LINE:COLUMN: component `id`: what is wrong`` and a ``help:`` line), every
     mistake at once; ``diagnostics`` has them as dicts (``file`` and ``line`` are ``None`` for
-    a mistake located in no file, such as a bad ``set=`` value).
+    a mistake located in no file, such as a bad ``set=`` value; ``line`` is 0, and the message
+    names the file alone, for a file that cannot be read or is wrong as a whole).
     """
 
 
