@@ -50,20 +50,8 @@ fn a_slow_thermometer_is_a_lag_of_a_second_not_a_heater_with_a_mass() {
 /// than what some fit leaves (here 1.48 %), and the verdict is *not explained*.
 #[test]
 fn a_heater_weak_over_many_limit_cycles_is_found_by_a_scan_over_a_growing_horizon() {
-    let dir = root().join("examples/textbook/thermostat");
-    let patch = root().join("examples/textbook/thermostat.yaml");
-    let manifest =
-        Manifest::load(&root().join("tests/data/thermostat/runs-heater.yaml")).unwrap_or_else(|d| panic!("{d}"));
-    let hidden = load(&patch, &[dir.join("hypotheses/heater_power.yaml")], &[("hp_scale".into(), "0.85".into())]);
-    let rig = SynthOptions {
-        noise: 0.005,
-        bits: Some(12),
-        offset_spread: BTreeMap::from([("Ts".to_string(), 0.5)]),
-        rate: 2.0,
-        seed: 2,
-        ..SynthOptions::default()
-    };
-    let set = synth(&hidden, &manifest, &rig).expect("synth");
+    let (dir, patch) = (root().join("examples/textbook/thermostat"), root().join("examples/textbook/thermostat.yaml"));
+    let set = weak_heater(None);
     let auto = Nuisances { offsets: Offsets::Auto, drift: Drift::Auto };
     let d = run_on(&load(&patch, &[], &[]), &set, &dir.join("hypotheses"), auto);
     assert_eq!(d.verdict, Verdict::Discrepancy, "{:?}", super::causes(&d));
@@ -132,23 +120,8 @@ fn values_the_patch_refuses_inside_a_range_are_reported() {
 /// and so does its linearisation: every row's error is of the order of the patch's own.
 #[test]
 fn a_lag_fitted_at_its_bound_is_held_out_within_its_range() {
-    let dir = root().join("examples/textbook/thermostat");
-    let patch = root().join("examples/textbook/thermostat.yaml");
-    let mut manifest =
-        Manifest::load(&root().join("tests/data/thermostat/runs-heater.yaml")).unwrap_or_else(|d| panic!("{d}"));
-    for r in &mut manifest.runs {
-        r.duration = Some(50.0);
-    }
-    let hidden = load(&patch, &[dir.join("hypotheses/heater_power.yaml")], &[("hp_scale".into(), "0.85".into())]);
-    let rig = SynthOptions {
-        noise: 0.005,
-        bits: Some(12),
-        offset_spread: BTreeMap::from([("Ts".to_string(), 0.5)]),
-        rate: 2.0,
-        seed: 2,
-        ..SynthOptions::default()
-    };
-    let set = synth(&hidden, &manifest, &rig).expect("synth");
+    let (dir, patch) = (root().join("examples/textbook/thermostat"), root().join("examples/textbook/thermostat.yaml"));
+    let set = weak_heater(Some(50.0));
     let auto = Nuisances { offsets: Offsets::Auto, drift: Drift::Auto };
     let d = run_on(&load(&patch, &[], &[]), &set, &dir.join("hypotheses"), auto);
     assert_eq!(super::causes(&d), ["heater_power"]);
@@ -164,4 +137,27 @@ fn a_lag_fitted_at_its_bound_is_held_out_within_its_range() {
             r.holdout
         );
     }
+}
+
+/// The four runs of `tests/data/thermostat/runs-heater.yaml` (each `duration` s long where
+/// given, else 400 s), the heater 15 % weak, its on/off state recorded beside the thermometer,
+/// 0.5 % noise, 12 bits, offsets per run on the thermometer, at 2 Hz.
+fn weak_heater(duration: Option<f64>) -> patchboard_diagnose::RecordingSet {
+    let dir = root().join("examples/textbook/thermostat");
+    let patch = root().join("examples/textbook/thermostat.yaml");
+    let mut manifest =
+        Manifest::load(&root().join("tests/data/thermostat/runs-heater.yaml")).unwrap_or_else(|d| panic!("{d}"));
+    for r in manifest.runs.iter_mut().filter(|_| duration.is_some()) {
+        r.duration = duration;
+    }
+    let hidden = load(&patch, &[dir.join("hypotheses/heater_power.yaml")], &[("hp_scale".into(), "0.85".into())]);
+    let rig = SynthOptions {
+        noise: 0.005,
+        bits: Some(12),
+        offset_spread: BTreeMap::from([("Ts".to_string(), 0.5)]),
+        rate: 2.0,
+        seed: 2,
+        ..SynthOptions::default()
+    };
+    synth(&hidden, &manifest, &rig).expect("synth")
 }

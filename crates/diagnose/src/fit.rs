@@ -16,6 +16,7 @@ use crate::optimise::{self, LeastSquares};
 use crate::recordings::Measured;
 use nalgebra::{DMatrix, DVector};
 use rayon::prelude::*;
+use std::borrow::Cow;
 use std::collections::BTreeMap;
 
 pub use crate::nuisance::Context;
@@ -98,29 +99,42 @@ impl LeastSquares for Posed<'_> {
 /// Fits `model`: from `start` (physical units), or a scan of the box when `None`; `patience`
 /// bounds Levenberg–Marquardt's evaluations (about that many per parameter).
 pub fn fit(model: &Model, ctx: Context, start: Option<&[f64]>, patience: usize) -> Result<Fit, SimError> {
-    if model.params().is_empty() {
-        return finish(model, ctx, &[], None);
-    }
-    // Unstarted on records of many cycles, from the better of the two scans (`horizon.rs`).
-    let scanned = (start.is_none() && horizon::cycling(ctx.runs)).then(|| scan_point(model, ctx, None));
-    let start = scanned.as_deref().or(start);
-    let Some(o) = optimise::minimise(&Posed { model, ctx }, &model.neutral(), start, patience) else {
-        return Err(unstarted(model));
-    };
-    finish(model, ctx, &o.values, o.jacobian)
+    fitted(model, ctx, start, patience, false)
 }
 
 /// [`fit`] from a scan's point (`optimise::minimise_from_scan`): where a recorded channel
 /// jumps, central chords look, once Levenberg–Marquardt stops, for a slope the forward one
 /// cannot see.
 pub fn fit_from_scan(model: &Model, ctx: Context, start: &[f64], patience: usize) -> Result<Fit, SimError> {
+    fitted(model, ctx, Some(start), patience, true)
+}
+
+fn fitted(
+    model: &Model,
+    ctx: Context,
+    start: Option<&[f64]>,
+    patience: usize,
+    from_scan: bool,
+) -> Result<Fit, SimError> {
     if model.params().is_empty() {
         return finish(model, ctx, &[], None);
     }
-    let Some(o) = optimise::minimise_from_scan(&Posed { model, ctx }, &model.neutral(), start, patience) else {
-        return Err(unstarted(model));
+    let (posed, start) = (Posed { model, ctx }, started(model, ctx, start));
+    let o = match start.as_deref() {
+        Some(s) if from_scan => optimise::minimise_from_scan(&posed, &model.neutral(), s, patience),
+        s => optimise::minimise(&posed, &model.neutral(), s, patience),
     };
+    let Some(o) = o else { return Err(unstarted(model)) };
     finish(model, ctx, &o.values, o.jacobian)
+}
+
+/// `start`, or where none is given on records of many cycles, the better of the two scans
+/// (`horizon.rs`); `None` leaves the scan to the optimiser.
+fn started<'s>(model: &Model, ctx: Context, start: Option<&'s [f64]>) -> Option<Cow<'s, [f64]>> {
+    match start {
+        Some(s) => Some(Cow::Borrowed(s)),
+        None => horizon::cycling(ctx.runs).then(|| Cow::Owned(scan_point(model, ctx, None))),
+    }
 }
 
 /// The values [`fit`] finds, the same to the bit, without the Jacobian at the optimum (one
@@ -130,9 +144,7 @@ pub fn fit_values(model: &Model, ctx: Context, start: Option<&[f64]>, patience: 
     if model.params().is_empty() {
         return Ok(model.complete(&[]));
     }
-    let scanned = (start.is_none() && horizon::cycling(ctx.runs)).then(|| scan_point(model, ctx, None));
-    let start = scanned.as_deref().or(start);
-    match optimise::descend(&Posed { model, ctx }, &model.neutral(), start, patience) {
+    match optimise::descend(&Posed { model, ctx }, &model.neutral(), started(model, ctx, start).as_deref(), patience) {
         Some(d) => Ok(model.complete(&d.values())),
         None => Err(unstarted(model)),
     }

@@ -37,9 +37,7 @@ pub fn cycles(x: &[f64]) -> usize {
     for v in x {
         sums.push(sums.last().unwrap() + v);
     }
-    let mut diffs: Vec<f64> = x.windows(2).map(|w| (w[1] - w[0]).abs()).collect();
-    diffs.sort_by(f64::total_cmp);
-    let noise = 1.4826 * diffs[diffs.len() / 2] / std::f64::consts::SQRT_2;
+    let (_, noise) = steps(x);
     let band = 3.0 * noise.max(1e-12 * x.iter().fold(0.0f64, |a, v| a.max(v.abs())));
     let (mut side, mut crossings) = (0i8, 0usize);
     for (i, v) in x.iter().enumerate() {
@@ -74,17 +72,20 @@ pub fn cycling(runs: &[Measured]) -> bool {
 /// more than a twentieth of the channel's range and ten times its noise (from the median of
 /// its first differences) — a relay's output, a thermostat's state, recorded.
 pub fn jumping(runs: &[Measured]) -> bool {
-    runs.iter().flat_map(|r| r.channels.values()).any(|x| {
-        let mut d: Vec<f64> = x.windows(2).map(|w| (w[1] - w[0]).abs()).collect();
-        if d.len() < 2 {
-            return false;
-        }
+    runs.iter().flat_map(|r| r.channels.values()).filter(|x| x.len() > 2).any(|x| {
         let (lo, hi) = x.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(*v), b.max(*v)));
-        let most = d.iter().copied().fold(0.0, f64::max);
-        d.sort_by(f64::total_cmp);
-        let noise = 1.4826 * d[d.len() / 2] / std::f64::consts::SQRT_2;
+        let (most, noise) = steps(x);
         most > (0.05 * (hi - lo)).max(10.0 * noise) && hi > lo
     })
+}
+
+/// The largest change of `x` from one sample to the next, and its noise from the median of
+/// those changes (σ = 1.4826 · median |Δx| / √2, which a few jumps do not move); `x` holds at
+/// least two samples.
+fn steps(x: &[f64]) -> (f64, f64) {
+    let mut d: Vec<f64> = x.windows(2).map(|w| (w[1] - w[0]).abs()).collect();
+    d.sort_by(f64::total_cmp);
+    (d[d.len() - 1], 1.4826 * d[d.len() / 2] / std::f64::consts::SQRT_2)
 }
 
 /// The share of every run the first horizon takes (about [`FIRST`] cycles of the run that
