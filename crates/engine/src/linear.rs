@@ -17,7 +17,9 @@
 //!
 //! The chain is the same for every direction, so it is run backwards once, from each rate
 //! (and each pen, where a sample is taken) to every signal: aᵢₖ = ∂ẋₖ/∂vᵢ (reverse
-//! accumulation). Then each direction costs a product with its own tangent alone,
+//! accumulation), and the changed gains' Σᵢ aᵢₖ · bᵢ of every direction taken in the same
+//! pass (native code: `jit/chain.rs`). Then each direction costs a product with its own
+//! tangent alone,
 //!
 //! ```text
 //! dẋₖ = Σₗ a[state l]ₖ · sₗ + Σᵢ aᵢₖ · bᵢ + cₖ,
@@ -26,9 +28,8 @@
 //! and a Jacobian of many columns costs about one pass through the blocks a point.
 
 use crate::components::{At, Component, Integrator};
-use crate::jit::{ChainCall, ChainCode, ChainPlan};
+use crate::jit::{Back, ChainCall, ChainCode, ChainPlan, Gain};
 use crate::program::{Modes, Program};
-use std::ops::Range;
 
 /// The relative step of a difference of one block's value: √ε.
 const REL: f64 = 1.4901161193847656e-8;
@@ -41,18 +42,21 @@ struct Row {
     fixed: bool,
 }
 
-/// How a changed block moves with its direction at a point.
-enum How {
-    /// A linear block's: the change of its partials over δ, by input signal.
-    Gains(Vec<(u32, f64)>),
-    /// Any other's: its value as set at p + δ, differenced.
-    Value(Box<dyn Component>),
+/// A non-linear op a direction changes (a linear one's change is its gains': [`Gain`]): the
+/// direction, the op's signal, the op as set at p + δ, and δ; it moves by the difference of
+/// its value as set and as it is, on the same inputs.
+struct Seed {
+    lane: usize,
+    signal: u32,
+    block: Box<dyn Component>,
+    delta: f64,
 }
 
-/// An op a direction changes: its signal, and how.
-struct Seed {
-    signal: u32,
-    how: How,
+/// An integrator a direction changes: the direction, the state, it as set at p + δ, and δ.
+struct Rate {
+    lane: usize,
+    k: usize,
+    integ: Integrator,
     delta: f64,
 }
 
@@ -67,6 +71,9 @@ struct Chain {
     ops: Vec<usize>,
     /// Those of `ops` that native code does not compute (`Component::inline`).
     called: Vec<usize>,
+    /// The gains the directions change on the signals it runs back through (on any other a
+    /// gain moves nothing it reads), by direction.
+    gains: Vec<Gain>,
 }
 
 /// The chained derivative of one program along several directions.
@@ -80,24 +87,28 @@ pub(crate) struct Linear {
     coef: Vec<f64>,
     /// The chain run back from the rates, and from the rates and the pens.
     chains: [Chain; 2],
-    /// Each direction's changed ops, and its changed integrators (as set at p + δ, and δ),
-    /// with their b and c at the point.
-    seeds: Vec<Vec<Seed>>,
-    b: Vec<Vec<f64>>,
-    rates: Vec<Vec<(usize, Integrator, f64)>>,
-    c: Vec<Vec<f64>>,
+    /// How many directions; the gains they change (by direction), their other changed ops
+    /// and changed integrators, with those's b and c at the point.
+    lanes: usize,
+    gains: Vec<Gain>,
+    seeds: Vec<Seed>,
+    b: Vec<f64>,
+    rates: Vec<Rate>,
+    c: Vec<f64>,
     /// aᵢₖ at `adj[k / 4][i][k % 4]`: k the rates, then (where pens are asked for) the pens,
     /// four to a block, which the compiler steps at once; `direct` likewise, the gains by
     /// which each output reads a signal itself (an integrator its input, a pen its signal).
     adj: Vec<Vec<[f64; 4]>>,
     direct: Vec<Vec<[f64; 4]>>,
+    /// Σᵢ aᵢₖ · bᵢ over the gains each direction changes, at `gained[k / 4][lane][k % 4]`.
+    gained: Vec<Vec<[f64; 4]>>,
     blocks: usize,
-    /// How many of them the last point ran.
-    blocks_now: usize,
     /// At the last point, the state Jacobian ∂ẋₖ/∂xₗ at `jac[k·n + l]`, and each direction's
-    /// ∂ẋₖ/∂p at `dp[k·lanes + lane]`: the directions' rates are then one small dense product.
+    /// ∂ẋₖ/∂p at `dp[k·lanes + lane]`: the directions' rates are then one small dense product;
+    /// where pens were asked for, each pen's ∂/∂p with its states held (`pen_dp`, likewise).
     jac: Vec<f64>,
     dp: Vec<f64>,
+    pen_dp: Vec<f64>,
     /// The signals, a block's input moved in turn (its differences).
     scratch: Vec<f64>,
     /// The chains as native code, where the program runs as native code and it could be made.
@@ -117,7 +128,7 @@ impl Linear {
             rows.push(Row { start: src.len(), len: inputs.len(), fixed: inputs.is_empty() || op.linear() });
             src.extend(inputs.iter().map(|t| t.src));
         }
-        let (n, blocks) = (p.states.len(), (p.states.len() + pens.len()).div_ceil(4));
+        let (n, blocks, pens_len) = (p.states.len(), (p.states.len() + pens.len()).div_ceil(4), pens.len());
         let mut direct = vec![vec![[0.0; 4]; p.signals]; blocks];
         for (k, (_, integ)) in p.states.iter().enumerate() {
             for t in &integ.inputs {
@@ -134,16 +145,19 @@ impl Linear {
             coef: vec![0.0; src.len()],
             rows,
             src,
+            lanes: dirs.len(),
+            gains: Vec::new(),
             seeds: Vec::new(),
             b: Vec::new(),
             rates: Vec::new(),
             c: Vec::new(),
             adj: vec![vec![[0.0; 4]; p.signals]; blocks],
+            gained: vec![vec![[0.0; 4]; dirs.len()]; blocks],
             direct,
             blocks,
-            blocks_now: 0,
             jac: vec![0.0; p.states.len() * p.states.len()],
-            dp: Vec::new(),
+            dp: vec![0.0; dirs.len() * p.states.len()],
+            pen_dp: vec![0.0; dirs.len() * pens_len],
             scratch: vec![0.0; p.signals],
             native: None,
             still: Vec::new(),
@@ -155,8 +169,14 @@ impl Linear {
             }
         }
         lin.chain(p);
-        let why = dirs.iter().map(|&(q, delta)| lin.seed(p, q, delta).err()).collect();
-        lin.dp = vec![0.0; dirs.len() * p.states.len()];
+        let why = dirs.iter().enumerate().map(|(lane, &(q, delta))| lin.seed(p, lane, q, delta).err()).collect();
+        lin.b = vec![0.0; lin.seeds.len()];
+        lin.c = vec![0.0; lin.rates.len()];
+        for chain in &mut lin.chains {
+            let mut reached = vec![false; p.signals];
+            chain.back.iter().for_each(|&(s, _)| reached[s as usize] = true);
+            chain.gains = lin.gains.iter().filter(|g| reached[g.signal as usize]).copied().collect();
+        }
         if p.is_native() {
             lin.native = lin.compiled(p);
         }
@@ -212,52 +232,48 @@ impl Linear {
     fn compiled(&self, p: &Program) -> Option<ChainCode> {
         let rows: Vec<_> = self.rows.iter().map(|r| (r.start, r.len)).collect();
         let mut read = vec![false; p.signals];
-        for &s in self.states.iter().chain(self.seeds.iter().flatten().map(|s| &s.signal)) {
+        for &s in self.states.iter().chain(self.seeds.iter().map(|s| &s.signal)) {
             read[s as usize] = true;
         }
         let n = self.states.len().div_ceil(4);
         let plans = [(0, n), (1, self.blocks)].map(|(c, blocks)| {
             let c = &self.chains[c];
-            ChainPlan { ops: &c.ops, back: &c.back, readers: &c.readers, direct: &self.direct[..blocks] }
+            let (direct, gains, lanes) = (&self.direct[..blocks], &c.gains[..], self.lanes);
+            ChainPlan { ops: &c.ops, back: &c.back, readers: &c.readers, direct, gains, lanes }
         });
         ChainCode::new(p, (&rows, &self.src), &plans, &read).ok()
     }
 
-    /// The blocks `q` changes from `p`, as the next direction's.
-    fn seed(&mut self, p: &Program, q: &Program, delta: f64) -> Result<(), String> {
-        let (mut seeds, mut rates) = (Vec::new(), Vec::new());
-        let shaped = shaped(p, q);
-        if shaped {
-            for (index, ((signal, x), (_, y))) in p.ops.iter().zip(&q.ops).enumerate() {
-                if x.same(&**y) {
-                    continue;
-                }
-                let r = self.rows[index];
-                let how = if r.fixed && r.len > 0 && y.linear() {
-                    let mut d = vec![0.0; r.len];
-                    fixed_partials(q, &**y, &mut d);
-                    let old = &self.coef[r.start..r.start + r.len];
-                    let gains = self.src[r.start..r.start + r.len].iter().zip(d.iter().zip(old));
-                    How::Gains(gains.map(|(&s, (new, old))| (s, (new - old) / delta)).filter(|g| g.1 != 0.0).collect())
-                } else {
-                    How::Value(y.clone())
-                };
-                seeds.push(Seed { signal: *signal, how, delta });
+    /// The blocks `q` changes from `p`, as direction `lane`'s (the directions in order).
+    fn seed(&mut self, p: &Program, lane: usize, q: &Program, delta: f64) -> Result<(), String> {
+        if !shaped(p, q) {
+            return Err("set so, the patch compiles to another program (other blocks or wiring)".into());
+        }
+        for (index, ((signal, x), (_, y))) in p.ops.iter().zip(&q.ops).enumerate() {
+            if x.same(&**y) {
+                continue;
             }
-            for (k, ((_, x), (_, y))) in p.states.iter().zip(&q.states).enumerate() {
-                if x.inputs != y.inputs {
-                    rates.push((k, y.clone(), delta));
+            let r = self.rows[index];
+            if r.fixed && r.len > 0 && y.linear() {
+                let mut d = vec![0.0; r.len];
+                fixed_partials(q, &**y, &mut d);
+                let old = &self.coef[r.start..r.start + r.len];
+                for (&src, (new, old)) in self.src[r.start..r.start + r.len].iter().zip(d.iter().zip(old)) {
+                    let d = (new - old) / delta;
+                    if d != 0.0 {
+                        self.gains.push(Gain { lane: lane as u32, signal: *signal, src, d });
+                    }
                 }
+            } else {
+                self.seeds.push(Seed { lane, signal: *signal, block: y.clone(), delta });
             }
         }
-        self.b.push(vec![0.0; seeds.len()]);
-        self.c.push(vec![0.0; rates.len()]);
-        self.seeds.push(seeds);
-        self.rates.push(rates);
-        match shaped {
-            true => Ok(()),
-            false => Err("set so, the patch compiles to another program (other blocks or wiring)".into()),
+        for (k, ((_, x), (_, y))) in p.states.iter().zip(&q.states).enumerate() {
+            if x.inputs != y.inputs {
+                self.rates.push(Rate { lane, k, integ: y.clone(), delta });
+            }
         }
+        Ok(())
     }
 
     /// The chain at one point of the run: problem time and pieces `tp`, `pp`, the run's signals
@@ -285,37 +301,34 @@ impl Linear {
                 _ => 1.0,
             });
             match &self.native {
-                Some(code) => code.back(p, (chain, b), &self.coef, on, &mut self.adj[b]),
-                None => self.run_back(chain, b, on),
+                Some(code) => {
+                    let out = Back { adj: &mut self.adj[b], dp: &mut self.gained[b] };
+                    code.back(p, (chain, b), (&self.coef, v), on, out);
+                }
+                None => self.run_back(chain, b, on, v),
             }
         }
-        self.blocks_now = w;
         self.still = still;
-        self.dense();
+        self.dense(pens);
     }
 
-    /// Each direction's b and c at `at` (`still`: which states are held still).
+    /// The b of each changed op that is not linear, and each changed integrator's c, at `at`
+    /// (`still`: which states are held still).
     fn seeds_at(&mut self, p: &Program, at: &At, still: &[bool]) {
         let v = at.v;
-        for (seeds, b) in self.seeds.iter().zip(&mut self.b) {
-            for (s, b) in seeds.iter().zip(b) {
-                *b = match &s.how {
-                    How::Gains(g) => g.iter().map(|&(j, d)| d * v[j as usize]).sum(),
-                    How::Value(block) => (block.value(at) - v[s.signal as usize]) / s.delta,
-                };
-            }
+        for (s, b) in self.seeds.iter().zip(&mut self.b) {
+            *b = (s.block.value(at) - v[s.signal as usize]) / s.delta;
         }
-        for (rates, c) in self.rates.iter().zip(&mut self.c) {
-            for (&(k, ref q, delta), c) in rates.iter().zip(c) {
-                *c = if still[k] { 0.0 } else { (q.raw_rate(v) - p.states[k].1.raw_rate(v)) / delta };
-            }
+        for (r, c) in self.rates.iter().zip(&mut self.c) {
+            *c = if still[r.k] { 0.0 } else { (r.integ.raw_rate(v) - p.states[r.k].1.raw_rate(v)) / r.delta };
         }
     }
 
     /// Chain `chain` run back for block `b` of the outputs (`on`: which of its four are on):
     /// each signal's adjoints from its readers', which come before it, and its direct gains (a
-    /// reader that does not follow its input at once has no partial).
-    fn run_back(&mut self, chain: usize, b: usize, on: [f64; 4]) {
+    /// reader that does not follow its input at once has no partial); then how each
+    /// direction's changed gains move the four, at the signals `v`.
+    fn run_back(&mut self, chain: usize, b: usize, on: [f64; 4], v: &[f64]) {
         let (adj, direct, chain) = (&mut self.adj[b], &self.direct[b], &self.chains[chain]);
         let mut from = 0;
         for &(i, end) in &chain.back {
@@ -329,6 +342,14 @@ impl Linear {
             }
             from = end as usize;
             adj[i] = a;
+        }
+        let gained = &mut self.gained[b];
+        gained.iter_mut().for_each(|d| *d = [0.0; 4]);
+        for g in &chain.gains {
+            let (a, x, d) = (adj[g.signal as usize], g.d * v[g.src as usize], &mut gained[g.lane as usize]);
+            for l in 0..4 {
+                d[l] += a[l] * x;
+            }
         }
     }
 
@@ -350,33 +371,24 @@ impl Linear {
         }
     }
 
-    /// The rates' part of the adjoints laid out dense: the state Jacobian, and ∂ẋₖ/∂p of
-    /// every direction, Σᵢ aᵢₖ · bᵢ + cₖ, by rate.
-    fn dense(&mut self) {
-        let (n, lanes) = (self.states.len(), self.seeds.len());
+    /// The outputs' part of the adjoints laid out dense: the state Jacobian, and ∂ẋₖ/∂p of
+    /// every direction (its changed gains' part, `gained`, then Σᵢ aᵢₖ · bᵢ over its other
+    /// changed ops, then cₖ), by rate; where `pens`, each pen's ∂/∂p with its states held.
+    fn dense(&mut self, pens: bool) {
+        let (n, lanes) = (self.states.len(), self.lanes);
         for (k, row) in self.jac.chunks_exact_mut(n.max(1)).enumerate().take(n) {
             let adj = &self.adj[k / 4];
             for (j, &sig) in row.iter_mut().zip(&self.states) {
                 *j = adj[sig as usize][k % 4];
             }
         }
-        for (lane, (seeds, b)) in self.seeds.iter().zip(&self.b).enumerate() {
-            // Four rates at a time, as the adjoints lie.
-            for (blk, adj) in self.adj.iter().enumerate().take(n.div_ceil(4)) {
-                let mut d = [0.0; 4];
-                for (seed, &x) in seeds.iter().zip(b) {
-                    let a = adj[seed.signal as usize];
-                    for l in 0..4 {
-                        d[l] += a[l] * x;
-                    }
-                }
-                for (k, d) in (4 * blk..n).zip(d) {
-                    self.dp[k * lanes + lane] = d;
-                }
-            }
-            for (&(k, ..), c) in self.rates[lane].iter().zip(&self.c[lane]) {
-                self.dp[k * lanes + lane] += c;
-            }
+        let (seeds, b) = (&self.seeds[..], &self.b[..]);
+        held_dp((&self.adj, &self.gained), (seeds, b), 0..n, lanes, &mut self.dp);
+        if pens {
+            held_dp((&self.adj, &self.gained), (seeds, b), n..n + self.pens.len(), lanes, &mut self.pen_dp);
+        }
+        for (r, c) in self.rates.iter().zip(&self.c) {
+            self.dp[r.k * lanes + r.lane] += c;
         }
     }
 
@@ -384,12 +396,13 @@ impl Linear {
     /// by state, the directions side by side (`s[l·lanes + lane]`), so that each is a row of
     /// one small product.
     pub fn rates(&self, s: &[f64], out: &mut [f64]) {
-        let (n, lanes) = (self.states.len(), self.seeds.len());
+        let (n, lanes) = (self.states.len(), self.lanes);
         if lanes == 0 {
             return;
         }
         for (k, (o, dp)) in out.chunks_exact_mut(lanes).zip(self.dp.chunks_exact(lanes)).enumerate().take(n) {
-            o.copy_from_slice(dp);
+            // Element by element: a few directions are a few numbers, not a copy's call.
+            o.iter_mut().zip(dp).for_each(|(o, d)| *o = *d);
             for (&j, x) in self.jac[k * n..k * n + n].iter().zip(s.chunks_exact(lanes)) {
                 if j != 0.0 {
                     for (o, x) in o.iter_mut().zip(x) {
@@ -401,35 +414,35 @@ impl Linear {
     }
 
     /// Direction `lane`'s pens at the point (asked for by [`Linear::at`]), its states' tangents
-    /// `s`, into their signals of `dv`.
+    /// `s`, into their signals of `dv`: Σₗ a[state l] · sₗ and the pen's ∂/∂p.
     pub fn pens(&self, lane: usize, s: &[f64], dv: &mut [f64]) {
-        let n = self.states.len();
+        let (n, lanes) = (self.states.len(), self.lanes);
         for (e, &sig) in self.pens.iter().enumerate() {
-            let mut one = [0.0];
-            self.along(lane, s, n + e..n + e + 1, &mut one);
-            dv[sig as usize] = one[0];
+            let (adj, l) = (&self.adj[(n + e) / 4], (n + e) % 4);
+            let along: f64 = self.states.iter().zip(s).map(|(&state, x)| adj[state as usize][l] * x).sum();
+            dv[sig as usize] = along + self.pen_dp[e * lanes + lane];
         }
     }
+}
 
-    /// Σₗ a[state l]ₖ · sₗ + Σᵢ aᵢₖ · bᵢ for the outputs k of `ks`, into `out`.
-    fn along(&self, lane: usize, s: &[f64], ks: Range<usize>, out: &mut [f64]) {
-        for b in ks.start / 4..ks.end.div_ceil(4).min(self.blocks_now) {
-            let (adj, mut d) = (&self.adj[b], [0.0; 4]);
-            let mut add = |sig: u32, x: f64| {
-                let a = adj[sig as usize];
-                for l in 0..4 {
-                    d[l] += a[l] * x;
-                }
-            };
-            for (&sig, &x) in self.states.iter().zip(s) {
-                add(sig, x);
-            }
-            for (seed, &x) in self.seeds[lane].iter().zip(&self.b[lane]) {
-                add(seed.signal, x);
-            }
-            for (k, d) in (4 * b..4 * b + 4).zip(d).filter(|(k, _)| ks.contains(k)) {
-                out[k - ks.start] = d;
-            }
+/// The outputs `ks`' ∂/∂p with the states held, by output with the directions side by side
+/// (`out[(k − ks.start)·lanes + lane]`): the changed gains' part (`gained`), then Σᵢ aᵢₖ · bᵢ
+/// over the other changed ops (`seeds`, their b).
+fn held_dp(
+    (adj, gained): (&[Vec<[f64; 4]>], &[Vec<[f64; 4]>]),
+    (seeds, b): (&[Seed], &[f64]),
+    ks: std::ops::Range<usize>,
+    lanes: usize,
+    out: &mut [f64],
+) {
+    for (k, row) in ks.clone().zip(out.chunks_exact_mut(lanes.max(1))) {
+        for (d, g) in row.iter_mut().zip(&gained[k / 4]) {
+            *d = g[k % 4];
+        }
+    }
+    for (seed, &x) in seeds.iter().zip(b).filter(|(_, x)| **x != 0.0) {
+        for (k, row) in ks.clone().zip(out.chunks_exact_mut(lanes.max(1))) {
+            row[seed.lane] += adj[k / 4][seed.signal as usize][k % 4] * x;
         }
     }
 }

@@ -3,8 +3,9 @@
 //! √ε of itself, as the interpreter's differences move it; a paired sine's and cosine's from
 //! each other's output), and the chain run back from the outputs to every signal, four
 //! outputs at a time two to a vector, every adjoint in a register and stored only where it is
-//! read. The same derivative as the interpreter's chain, to the differences' ~1e-8; a block
-//! that is not inline is left to the interpreter (the caller).
+//! read, and then how every direction's changed gains move those outputs (Σ aᵢ·d·v[src] over
+//! the gains it changes). The same derivative as the interpreter's chain, to the differences'
+//! ~1e-8; a block that is not inline is left to the interpreter (the caller).
 
 use super::compile::{failed, function, module};
 use super::emitter::Emitter;
@@ -22,12 +23,26 @@ const REL: f64 = 1.4901161193847656e-8;
 /// What one chain is compiled from: the ops whose partials it takes (those not fixed), each
 /// signal it runs back through with where its readers end, the readers (the place of the
 /// partial in the partials, the reader's signal), and for each block of four outputs it runs
-/// back from, the direct gains (four a signal: constants of this run's code).
+/// back from, the direct gains (four a signal: constants of this run's code); the gains the
+/// `lanes` directions change, by direction.
 pub(crate) struct ChainPlan<'a> {
     pub ops: &'a [usize],
     pub back: &'a [(u32, u32)],
     pub readers: &'a [(u32, u32)],
     pub direct: &'a [Vec<[f64; 4]>],
+    pub gains: &'a [Gain],
+    pub lanes: usize,
+}
+
+/// A gain a direction changes: the direction (`lane`), the signal of the op that reads with
+/// it, the signal it reads, and the gain's change over the direction's step: the op moves
+/// by d·v[src] along it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Gain {
+    pub lane: u32,
+    pub signal: u32,
+    pub src: u32,
+    pub d: f64,
 }
 
 /// Each chain's functions (the partials, the run back from each block of outputs), the
@@ -36,8 +51,9 @@ pub(crate) struct ChainCode {
     partials: Vec<EvalFn>,
     back: Vec<Vec<EvalFn>>,
     consts: Vec<f64>,
-    /// How many partials the code reads and writes.
+    /// How many partials the code reads and writes, and for how many directions.
     coefs: usize,
+    lanes: usize,
     /// Held for its drop, which frees the code.
     _memory: super::Memory,
 }
@@ -85,7 +101,15 @@ impl ChainCode {
         let f = |id: &FuncId| unsafe { std::mem::transmute::<*const u8, EvalFn>(module.get_finalized_function(*id)) };
         let partials = partial_ids.iter().map(f).collect();
         let back = back_ids.iter().map(|ids| ids.iter().map(f).collect()).collect();
-        Ok(ChainCode { partials, back, consts: l.numbers, coefs: src.len(), _memory: super::Memory(Some(module)) })
+        let lanes = plans.first().map_or(0, |c| c.lanes);
+        Ok(ChainCode {
+            partials,
+            back,
+            consts: l.numbers,
+            coefs: src.len(),
+            lanes,
+            _memory: super::Memory(Some(module)),
+        })
     }
 
     /// Chain `c`'s partials of its inline ops at the point `at` into `at.coef`.
@@ -110,16 +134,30 @@ impl ChainCode {
     }
 
     /// Chain `c` run back from block `b` of the outputs: `on`, which of its four are on;
-    /// `adj`, the adjoints, four a signal (those read after it).
-    pub fn back(&self, p: &Program, (c, b): (usize, usize), coef: &[f64], on: [f64; 4], adj: &mut [[f64; 4]]) {
-        assert!(adj.len() == p.signals && coef.len() == self.coefs, "buffers sized for another program");
+    /// `adj`, the adjoints, four a signal (those read after it); `dp`, how each direction's
+    /// changed gains move the four, at the signals `v`.
+    pub fn back(&self, p: &Program, (c, b): (usize, usize), (coef, v): (&[f64], &[f64]), on: [f64; 4], out: Back) {
+        let Back { adj, dp } = out;
+        assert!(
+            adj.len() == p.signals && coef.len() == self.coefs && v.len() == p.signals && dp.len() == self.lanes,
+            "buffers sized for another program"
+        );
         let mut frame = Frame::new(p, &self.consts);
         frame.coef = coef.as_ptr().cast_mut();
+        frame.v = v.as_ptr().cast_mut();
         frame.on = on.as_ptr();
         frame.adj = adj.as_mut_ptr().cast();
+        frame.dp = dp.as_mut_ptr().cast();
         // SAFETY: as for `partials`; `coef` is laid out as the code was made for.
         unsafe { (self.back[c][b])(&frame) };
     }
+}
+
+/// Where a chain run back from a block of four outputs writes: the adjoints (four a signal),
+/// and how each direction's changed gains move the four (four a direction).
+pub(crate) struct Back<'a> {
+    pub adj: &'a mut [[f64; 4]],
+    pub dp: &'a mut [[f64; 4]],
 }
 
 /// The partials of the inline ops of `ops`: each input signal moved in turn by √ε of itself
@@ -218,5 +256,39 @@ fn back(e: &mut Emitter, frame: Value, (signals, read): (usize, &[bool]), plan: 
         }
         a[i as usize] = Some(x);
     }
+    gains(e, frame, plan, &a);
     e.b.ins().return_(&[]);
+}
+
+/// How each direction's changed gains move the block's four outputs, Σ a[signal]·d·v[src]
+/// over its gains (`a`: the adjoints run back to, two outputs to a vector), four a direction.
+fn gains(e: &mut Emitter, frame: Value, plan: &ChainPlan, a: &[Option<[Value; 2]>]) {
+    let mf = MemFlagsData::trusted();
+    let v = e.b.ins().load(e.ptr, mf, frame, offset_of!(Frame, v) as i32);
+    let dp = e.b.ins().load(e.ptr, mf, frame, offset_of!(Frame, dp) as i32);
+    let mut gains = plan.gains.iter().peekable();
+    for lane in 0..plan.lanes {
+        let mut acc: [Option<Value>; 2] = [None; 2];
+        while let Some(g) = gains.next_if(|g| g.lane as usize == lane) {
+            let Some(ar) = a[g.signal as usize] else { continue };
+            let u = e.b.ins().load(F64, mf, v, 8 * g.src as i32);
+            let d = e.f64(g.d);
+            let x = e.b.ins().fmul(u, d);
+            let x = e.b.ins().splat(F64X2, x);
+            for h in 0..2 {
+                let t = e.b.ins().fmul(ar[h], x);
+                acc[h] = Some(match acc[h] {
+                    Some(s) => e.b.ins().fadd(s, t),
+                    None => t,
+                });
+            }
+        }
+        for (h, x) in acc.into_iter().enumerate() {
+            let x = x.unwrap_or_else(|| {
+                let zero = e.f64(0.0);
+                e.b.ins().splat(F64X2, zero)
+            });
+            e.b.ins().store(mf, x, dp, 32 * lane as i32 + 16 * h as i32);
+        }
+    }
 }

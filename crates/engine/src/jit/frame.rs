@@ -26,10 +26,12 @@ pub struct Frame {
     pub x1: *mut f64,
     pub f1: *mut f64,
     /// A run's chained sensitivities (`chain.rs`): the blocks' partials, and for one block of
-    /// four outputs which of them are on, and their adjoints (four a signal).
+    /// four outputs which of them are on, their adjoints (four a signal), and how the changed
+    /// gains of every direction move them (four a direction).
     pub coef: *mut f64,
     pub on: *const f64,
     pub adj: *mut f64,
+    pub dp: *mut f64,
     /// A run of plain steps (`pb_run` takes up to `n` of them in one call): after the first,
     /// step j ends at grid point `grid + j` of `h0` (machine time); a step is plain when its
     /// bits under `mask` (7 where the modes count, else 6) are 6: within, sane and, where they

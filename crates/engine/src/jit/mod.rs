@@ -24,7 +24,7 @@ mod layout;
 mod step;
 pub mod walk;
 
-pub(crate) use chain::{ChainCall, ChainCode, ChainPlan};
+pub(crate) use chain::{Back, ChainCall, ChainCode, ChainPlan, Gain};
 use frame::Frame;
 
 use crate::program::{Modes, NativeCode, Plain, Program, Ran, StepEnd};
@@ -53,6 +53,7 @@ impl Frame {
             coef: std::ptr::null_mut(),
             on: std::ptr::null(),
             adj: std::ptr::null_mut(),
+            dp: std::ptr::null_mut(),
             grid: 0,
             h0: 0.0,
             n: 1,
