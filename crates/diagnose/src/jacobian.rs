@@ -15,33 +15,60 @@ use crate::catalogue::Effect;
 use crate::model::{check, Model, SimError};
 use crate::nuisance::Context;
 use crate::reading::{Prediction, Simulated};
-use nalgebra::DMatrix;
+use nalgebra::{DMatrix, DVector};
 use patchboard_engine::SensitivityError;
 use rayon::prelude::*;
 use std::sync::Arc;
 
-/// One run's predictions' derivatives: (parameter's column, ∂channel/∂p per channel), or why
-/// there are none.
-type RunColumns = Result<Vec<(usize, Prediction)>, String>;
+/// One run's predictions' derivatives: for each parameter that acts on it, its column and
+/// ∂channel/∂p per channel, or why the engine takes none along it.
+type RunColumns = Vec<(usize, Result<Prediction, String>)>;
 
 /// The Jacobian, or why the engine takes none.
 pub type Exact = Result<DMatrix<f64>, String>;
 
+/// Each column of a Jacobian, or why the engine takes none along its parameter.
+pub type Columns = Vec<Result<DVector<f64>, String>>;
+
 impl Model {
     /// ∂r/∂values (physical units, one row per residual of [`Model::residuals`]), or why the
-    /// engine takes no derivative along some parameter.
+    /// engine takes no derivative along some parameter (the first run's first such).
     pub fn jacobian(&self, ctx: Context, values: &[f64]) -> Result<Exact, SimError> {
+        let per_run = match self.per_run(ctx, values)? {
+            Ok(p) => p,
+            Err(why) => return Ok(Err(why)),
+        };
+        if let Some(why) = per_run.iter().flatten().find_map(|(_, d)| d.as_ref().err()) {
+            return Ok(Err(why.clone()));
+        }
+        let cols: Result<Vec<_>, String> = self.assemble(ctx, values.len(), &per_run).into_iter().collect();
+        Ok(cols.map(|c| DMatrix::from_columns(&c)))
+    }
+
+    /// Each column of ∂r/∂values apart, or why the engine takes none along its parameter (a
+    /// difference of runs is then the caller's): the columns it takes cost one simulation of
+    /// each run with their sensitivities, however many the others are.
+    pub fn columns(&self, ctx: Context, values: &[f64]) -> Result<Columns, SimError> {
+        Ok(match self.per_run(ctx, values)? {
+            Ok(per_run) => self.assemble(ctx, values.len(), &per_run),
+            Err(why) => vec![Err(why); values.len()],
+        })
+    }
+
+    /// Every run simulated with its sensitivities to the parameters that act on it, or why
+    /// there are none for any (a lag).
+    fn per_run(&self, ctx: Context, values: &[f64]) -> Result<Result<Vec<RunColumns>, String>, SimError> {
         let values = self.complete(values);
         let names = match self.directions() {
             Ok(n) => n,
             Err(why) => return Ok(Err(why)),
         };
-        let per_run: Vec<RunColumns> =
-            ctx.runs.par_iter().map(|r| self.run_columns(r, &values, &names)).collect::<Result<_, _>>()?;
-        let per_run = match per_run.into_iter().collect::<Result<Vec<_>, String>>() {
-            Ok(p) => p,
-            Err(why) => return Ok(Err(why)),
-        };
+        let per_run = ctx.runs.par_iter().map(|r| self.run_columns(r, &values, &names)).collect::<Result<_, _>>()?;
+        Ok(Ok(per_run))
+    }
+
+    /// The residuals' columns from the runs' derivatives, through the nuisances and priors.
+    fn assemble(&self, ctx: Context, params: usize, per_run: &[RunColumns]) -> Columns {
         let prior = self.prior_rows();
         // A run a parameter does not act on: nought on the channels a pen records, as a
         // prediction has them.
@@ -53,18 +80,19 @@ impl Model {
                 recorded.map(|(c, m)| (c.clone(), vec![0.0; m.len()])).collect()
             })
             .collect();
-        let mut cols = Vec::with_capacity(values.len());
-        for j in 0..values.len() {
-            let dpred: Vec<Prediction> = per_run
-                .iter()
-                .zip(&zeros)
-                .map(|(cols, zero)| cols.iter().find(|(c, _)| *c == j).map_or_else(|| zero.clone(), |(_, d)| d.clone()))
-                .collect();
+        let column = |j: usize| -> Result<DVector<f64>, String> {
+            let mut dpred = Vec::with_capacity(per_run.len());
+            for (cols, zero) in per_run.iter().zip(&zeros) {
+                dpred.push(match cols.iter().find(|(c, _)| *c == j) {
+                    Some((_, d)) => d.clone()?,
+                    None => zero.clone(),
+                });
+            }
             let mut col = crate::nuisance::tangent(ctx.runs, &dpred, ctx.scales, ctx.nuis);
             col.extend(prior.iter().map(|(k, w)| if *k == j { ctx.sigma * w } else { 0.0 }));
-            cols.push(nalgebra::DVector::from_vec(col));
-        }
-        Ok(Ok(DMatrix::from_columns(&cols)))
+            Ok(DVector::from_vec(col))
+        };
+        (0..params).map(column).collect()
     }
 
     /// The run input each parameter sets, with the run it is limited to; none when one acts
@@ -106,27 +134,24 @@ impl Model {
         let (m, cfg, _) = self.set_up(&r.inputs(), &settings, &r.t, false, &r.name)?;
         let wrt: Vec<&str> = acting.iter().map(|(_, n)| *n).collect();
         let s = match m.run_sensitive(&cfg, &wrt) {
-            // Each direction costs about what a run does (its own evaluations at every stage):
-            // a run and its n directions count as 1 + n simulations of it, as n + 1 runs would.
+            // Counted as what it costs in runs: differenced, a run a direction besides its own
+            // (as n + 1 runs would); chained, what the engine measured (`CHAIN_COST`).
             Ok(s) => {
-                self.counted(1 + wrt.len());
+                self.counted(s.cost());
                 s
             }
             Err(SensitivityError::Run(e)) => return Err(SimError::Run { run: r.name.clone(), message: e.to_string() }),
-            Err(e) => return Ok(Err(e.to_string())),
+            Err(e) => return Ok(acting.iter().map(|(j, _)| (*j, Err(e.to_string()))).collect()),
         };
         check(&s.run, &cfg, &r.name)?;
         let t: Arc<[f64]> = Arc::clone(cfg.instants.as_ref().expect("set"));
-        let mut cols = Vec::with_capacity(acting.len());
-        for ((j, _), sens) in acting.iter().zip(&s.sensitivities) {
-            let rec = match &sens.recording {
-                Ok(rec) => rec,
-                Err(why) => return Ok(Err(format!("run `{}`, `{}`: {why}", r.name, sens.name))),
-            };
-            let read = Simulated::new(rec, Arc::clone(&t), None, false);
-            let pred = r.channels.keys().filter_map(|c| Some((c.clone(), read.read(c, &[])?))).collect();
-            cols.push((*j, pred));
-        }
-        Ok(Ok(cols))
+        let column = |sens: &patchboard_engine::Sensitivity| match &sens.recording {
+            Ok(rec) => {
+                let read = Simulated::new(rec, Arc::clone(&t), None, false);
+                Ok(r.channels.keys().filter_map(|c| Some((c.clone(), read.read(c, &[])?))).collect())
+            }
+            Err(why) => Err(format!("run `{}`, `{}`: {why}", r.name, sens.name)),
+        };
+        Ok(acting.iter().zip(&s.sensitivities).map(|((j, _), sens)| (*j, column(sens))).collect())
     }
 }

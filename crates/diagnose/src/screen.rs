@@ -1,7 +1,10 @@
-//! Which pots are off: every pot of the patch screened at the cost of one simulation each.
+//! Which pots are off: every pot of the patch screened at the cost of one simulation of the
+//! set with the sensitivities to all of them (chained through the blocks: on Figure 4's 33
+//! pots about 18 runs' worth), or of one simulation each where the engine takes none.
 //!
-//! For pot a at setting s, its sensitivity J_a = (r(s + δ) − r(s))/δ (nuisances solved in both,
-//! so a pot that only shifts a channel counts for nothing) predicts the best change by a
+//! For pot a at setting s, its sensitivity J_a = ∂r/∂s (nuisances solved at every s, so a pot
+//! that only shifts a channel counts for nothing; where the engine takes no derivative along
+//! it, (r(s + δ) − r(s))/δ at 1 % of the dial) predicts the best change by a
 //! Gauss–Newton step: alone, the misfit falls by (J_aᵀr)²/(J_aᵀJ_a) at s − J_aᵀr/(J_aᵀJ_a)
 //! (the step clipped to the dial's range). Pots mis-set together — two computed from one wrong
 //! expression, say — can each look harmless alone and explain everything together: with
@@ -82,19 +85,15 @@ pub fn screen(base: &Model, ctx: Context, baseline: &Fit) -> Result<Screen, SimE
     let pots: Vec<(String, f64)> =
         base.machine().pot_settings().into_iter().filter(|(id, _)| !reads_calibrated(id)).collect();
     let r0 = &baseline.r;
+    let exact = exact(base, ctx, baseline, &pots)?;
     let mut columns: Vec<(Screened, DVector<f64>)> = pots
         .par_iter()
-        .filter_map(|(id, s)| {
-            let h = Arc::new(Hypothesis::pot(id, *s));
-            let model = base.extend(&[h])?;
-            let delta = if *s < 0.99 { (0.01 * s).max(1e-4) } else { -(0.01 * s) };
-            let mut values = vec![s + delta];
-            values.extend(base.calibration_values(&baseline.values));
-            let r1 = model.residuals(ctx, &values).ok()?;
-            if r1.len() != r0.len() {
-                return None;
-            }
-            let j = (r1 - r0) / delta;
+        .zip(exact)
+        .filter_map(|((id, s), exact)| {
+            let j = match exact {
+                Some(j) => j,
+                None => differenced(base, ctx, baseline, (id, *s))?,
+            };
             let (jr, jj) = (j.dot(r0), j.norm_squared());
             if jj <= 0.0 || !jj.is_finite() {
                 return None;
@@ -124,6 +123,37 @@ pub fn screen(base: &Model, ctx: Context, baseline: &Fit) -> Result<Screen, SimE
     let groups = groups(&columns[..pool], r0);
     let singles = columns.into_iter().map(|(s, _)| s).collect();
     Ok(Screen { singles, pairs: groups.0, triples: groups.1 })
+}
+
+/// Every pot's column at its dial from the engine's sensitivities, all of them in one
+/// simulation of each run; none for a pot along which the engine takes no derivative.
+fn exact(
+    base: &Model,
+    ctx: Context,
+    baseline: &Fit,
+    pots: &[(String, f64)],
+) -> Result<Vec<Option<DVector<f64>>>, SimError> {
+    let dials: Vec<(&str, f64)> = pots.iter().map(|(id, s)| (id.as_str(), *s)).collect();
+    let model = match dials.is_empty() {
+        true => None,
+        false => base.extend(&[Arc::new(Hypothesis::pots(&dials))]),
+    };
+    let Some(model) = model else { return Ok(vec![None; pots.len()]) };
+    let mut values: Vec<f64> = pots.iter().map(|(_, s)| *s).collect();
+    values.extend(base.calibration_values(&baseline.values));
+    let columns = model.columns(ctx, &values)?;
+    let rows = baseline.r.len();
+    Ok(columns.into_iter().take(pots.len()).map(|c| c.ok().filter(|c| c.len() == rows)).collect())
+}
+
+/// Pot `id`'s column at its dial `s` by a difference of 1 % of the dial (away from its end).
+fn differenced(base: &Model, ctx: Context, baseline: &Fit, (id, s): (&str, f64)) -> Option<DVector<f64>> {
+    let model = base.extend(&[Arc::new(Hypothesis::pot(id, s))])?;
+    let delta = if s < 0.99 { (0.01 * s).max(1e-4) } else { -(0.01 * s) };
+    let mut values = vec![s + delta];
+    values.extend(base.calibration_values(&baseline.values));
+    let r1 = model.residuals(ctx, &values).ok()?;
+    (r1.len() == baseline.r.len()).then(|| (r1 - &baseline.r) / delta)
 }
 
 /// The best pairs and triples of `pool` by the fall a joint Gauss–Newton step predicts; a set

@@ -3,7 +3,8 @@
 //! (`Machine::run_sensitive`), against the five runs that forward differences take (the run
 //! and one per pot), and against the run alone; then with 2, 3, 6, 10 and 20 pots' (a Jacobian of
 //! the size a diagnosis of many parameters takes), each stage's derivative chained through the
-//! blocks and by differences of each direction's program (`Way`), against the run alone.
+//! blocks and by differences of each direction's program (`Way`), against the run alone; and
+//! all 33 pots chained (the diagnosis's pot screen), against forward differences of runs.
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use patchboard_engine::{BuildOptions, Machine, RunConfig, Way};
@@ -55,6 +56,32 @@ fn bench(c: &mut Criterion) {
         }
         g.finish();
     }
+    // Every pot (33), what the diagnosis's pot screen asks for: chained, against the forward
+    // differences of whole runs the screen took before (the run and one a pot).
+    let all: Vec<String> = m.pot_settings().into_iter().map(|(id, _)| id).collect();
+    let all: Vec<&str> = all.iter().map(String::as_str).collect();
+    let moved: Vec<Machine> = all
+        .iter()
+        .map(|p| {
+            let mut q = m.clone();
+            q.set(p, InputValue::Number(q.number(p).unwrap() * 0.99)).unwrap();
+            q
+        })
+        .collect();
+    let mut g = c.benchmark_group("fig4_jacobian_all_pots");
+    g.sample_size(10);
+    g.bench_function("run_alone", |b| b.iter(|| black_box(m.run(black_box(&cfg)).expect("runs"))));
+    g.bench_function("chained", |b| {
+        b.iter(|| black_box(m.run_sensitive_by(black_box(&cfg), &all, Way::Chained).expect("runs")))
+    });
+    g.bench_function("forward_differences", |b| {
+        b.iter(|| {
+            let base = m.run(&cfg).expect("runs");
+            let cols: Vec<_> = moved.iter().map(|q| q.run(&cfg).expect("runs")).collect();
+            black_box((base, cols))
+        })
+    });
+    g.finish();
 }
 
 criterion_group!(benches, bench);

@@ -56,6 +56,6 @@ pub use overload::{Overload, Peak};
 pub use program::{Modes, Program};
 pub use recorder::{shortest, Divergence, Event, Knot, Recording, Run};
 pub use repop::{RepOp, RepOpError};
-pub use sensitive::{write_sensitivities, SensitiveRun, Sensitivity, SensitivityError};
+pub use sensitive::{write_sensitivities, SensitiveRun, Sensitivity, SensitivityError, CHAIN_COST};
 pub use settings::KnobKind;
 pub use tangent::{Way, CHAINED_FROM};

@@ -425,11 +425,14 @@ impl Linear {
     }
 }
 
+/// Numbers four outputs at a time, a block of four for each of many (signals, directions).
+type Blocks = [Vec<[f64; 4]>];
+
 /// The outputs `ks`' ∂/∂p with the states held, by output with the directions side by side
 /// (`out[(k − ks.start)·lanes + lane]`): the changed gains' part (`gained`), then Σᵢ aᵢₖ · bᵢ
 /// over the other changed ops (`seeds`, their b).
 fn held_dp(
-    (adj, gained): (&[Vec<[f64; 4]>], &[Vec<[f64; 4]>]),
+    (adj, gained): (&Blocks, &Blocks),
     (seeds, b): (&[Seed], &[f64]),
     ks: std::ops::Range<usize>,
     lanes: usize,

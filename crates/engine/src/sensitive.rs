@@ -25,11 +25,19 @@ use crate::sim::RunInProgress;
 use crate::tangent::{Tangents, Way};
 use patchboard_patch::InputValue;
 
-/// A run and its sensitivities, one per name asked for, in that order.
+/// What a run with chained sensitivities costs, in runs of the patch alone: so many, and so
+/// many more a direction. Measured on the Figure 4 patch as native code, 10 s at dt = 0.5 ms
+/// (`benches/sensitivities.rs`; BENCHMARKS.md): 8.5 runs for one direction, 15 for twenty,
+/// 18.4 for its 33 pots.
+pub const CHAIN_COST: [f64; 2] = [8.2, 0.31];
+
+/// A run and its sensitivities, one per name asked for, in that order; `chained`: whether
+/// each stage's derivative was chained through the blocks (`Way::Chained`) or differenced.
 #[derive(Debug, Clone)]
 pub struct SensitiveRun {
     pub run: Run,
     pub sensitivities: Vec<Sensitivity>,
+    pub chained: bool,
 }
 
 /// How the run's pens move with one name: a recording of ∂pen/∂p (machine units per unit of
@@ -43,6 +51,17 @@ pub struct Sensitivity {
 }
 
 impl SensitiveRun {
+    /// What the run and its sensitivities cost, in runs of the patch alone: differenced, a
+    /// run a direction as well as its own (as forward differences of runs would); chained,
+    /// [`CHAIN_COST`]'s (measured on Figure 4 natively, `benches/sensitivities.rs`).
+    pub fn cost(&self) -> usize {
+        let n = self.sensitivities.len();
+        match self.chained {
+            true => (CHAIN_COST[0] + CHAIN_COST[1] * n as f64).ceil() as usize,
+            false => 1 + n,
+        }
+    }
+
     /// What is said of each name along which this run has no derivative (none when every one
     /// was taken).
     pub fn missing(&self) -> Vec<String> {
@@ -123,6 +142,7 @@ impl Machine {
         tangents.instant(&self.program, 0.0, 0.0, None, false, &sim.x, &sim.w.v, &sim.w.k[0], &sim.modes, &sim.held);
         let (t, halted) = if halted { (0.0, true) } else { crate::rk4::run(&mut sim, Some(&mut tangents))? };
         let run = sim.finish(t, halted);
+        let chained = tangents.is_chained();
         let chattered = run.chattered.map(|(t, _)| {
             format!(
                 "the modes chattered from t = {t:.6} s, and a step that does not locate its switches has no derivative"
@@ -139,7 +159,7 @@ impl Machine {
                 },
             })
             .collect();
-        Ok(SensitiveRun { run, sensitivities })
+        Ok(SensitiveRun { run, sensitivities, chained })
     }
 
     /// Each name of `wrt` with the number it is set to now; a name that is none refused.
