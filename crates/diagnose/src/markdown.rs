@@ -275,6 +275,10 @@ fn screened(s: &mut String, d: &Diagnosis) {
                 100.0 * drop / total
             );
         }
+        for (why, pots) in &d.screen.differenced {
+            let _ =
+                writeln!(s, "\nSensitivities by differences of runs, not the engine's ({}): {why}.", pots.join(", "));
+        }
     }
 }
 

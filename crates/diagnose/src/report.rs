@@ -322,6 +322,7 @@ pub fn json(d: &Diagnosis, symptoms: &[ChannelSymptoms], sentences: &[String], p
         "singles": singles,
         "pairs": d.screen.pairs.iter().map(group).collect::<Vec<_>>(),
         "triples": d.screen.triples.iter().map(group).collect::<Vec<_>>(),
+        "differenced": d.screen.differenced,
     });
     json!({
         "verdict": d.verdict.as_str(),

@@ -14,6 +14,7 @@
 
 use crate::catalogue::{pot_param, Hypothesis};
 use crate::fit::Fit;
+use crate::jacobian::Columns;
 use crate::model::{Model, SimError};
 use crate::nuisance::Context;
 use nalgebra::{DMatrix, DVector};
@@ -56,12 +57,14 @@ impl Group {
     }
 }
 
-/// The screen: single pots, strongest first, and the strongest pairs and triples.
+/// The screen: single pots, strongest first, and the strongest pairs and triples; the pots
+/// whose sensitivity was a difference of runs, by why the engine took none.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Screen {
     pub singles: Vec<Screened>,
     pub pairs: Vec<Group>,
     pub triples: Vec<Group>,
+    pub differenced: std::collections::BTreeMap<String, Vec<String>>,
 }
 
 /// Groups are formed from at most this many pots (the strongest alone): 64 make 41 664 triples.
@@ -86,13 +89,19 @@ pub fn screen(base: &Model, ctx: Context, baseline: &Fit) -> Result<Screen, SimE
         base.machine().pot_settings().into_iter().filter(|(id, _)| !reads_calibrated(id)).collect();
     let r0 = &baseline.r;
     let exact = exact(base, ctx, baseline, &pots)?;
+    let mut differenced = std::collections::BTreeMap::<String, Vec<String>>::new();
+    for ((id, _), why) in pots.iter().zip(&exact) {
+        if let Err(why) = why {
+            differenced.entry(why.clone()).or_default().push(id.clone());
+        }
+    }
     let mut columns: Vec<(Screened, DVector<f64>)> = pots
         .par_iter()
         .zip(exact)
         .filter_map(|((id, s), exact)| {
             let j = match exact {
-                Some(j) => j,
-                None => differenced(base, ctx, baseline, (id, *s))?,
+                Ok(j) => j,
+                Err(_) => difference(base, ctx, baseline, (id, *s))?,
             };
             let (jr, jj) = (j.dot(r0), j.norm_squared());
             if jj <= 0.0 || !jj.is_finite() {
@@ -122,32 +131,33 @@ pub fn screen(base: &Model, ctx: Context, baseline: &Fit) -> Result<Screen, SimE
     }
     let groups = groups(&columns[..pool], r0);
     let singles = columns.into_iter().map(|(s, _)| s).collect();
-    Ok(Screen { singles, pairs: groups.0, triples: groups.1 })
+    Ok(Screen { singles, pairs: groups.0, triples: groups.1, differenced })
 }
 
 /// Every pot's column at its dial from the engine's sensitivities, all of them in one
-/// simulation of each run; none for a pot along which the engine takes no derivative.
-fn exact(
-    base: &Model,
-    ctx: Context,
-    baseline: &Fit,
-    pots: &[(String, f64)],
-) -> Result<Vec<Option<DVector<f64>>>, SimError> {
+/// simulation of each run; for a pot along which the engine takes no derivative, why.
+fn exact(base: &Model, ctx: Context, baseline: &Fit, pots: &[(String, f64)]) -> Result<Columns, SimError> {
     let dials: Vec<(&str, f64)> = pots.iter().map(|(id, s)| (id.as_str(), *s)).collect();
     let model = match dials.is_empty() {
         true => None,
         false => base.extend(&[Arc::new(Hypothesis::pots(&dials))]),
     };
-    let Some(model) = model else { return Ok(vec![None; pots.len()]) };
+    let Some(model) = model else { return Ok(vec![Err("the pots could not be freed together".into()); pots.len()]) };
     let mut values: Vec<f64> = pots.iter().map(|(_, s)| *s).collect();
     values.extend(base.calibration_values(&baseline.values));
     let columns = model.columns(ctx, &values)?;
     let rows = baseline.r.len();
-    Ok(columns.into_iter().take(pots.len()).map(|c| c.ok().filter(|c| c.len() == rows)).collect())
+    let sized = |c: Result<DVector<f64>, String>| {
+        c.and_then(|c| match c.len() == rows {
+            true => Ok(c),
+            false => Err(format!("its sensitivities gave {} residuals where the fit has {rows}", c.len())),
+        })
+    };
+    Ok(columns.into_iter().take(pots.len()).map(sized).collect())
 }
 
 /// Pot `id`'s column at its dial `s` by a difference of 1 % of the dial (away from its end).
-fn differenced(base: &Model, ctx: Context, baseline: &Fit, (id, s): (&str, f64)) -> Option<DVector<f64>> {
+fn difference(base: &Model, ctx: Context, baseline: &Fit, (id, s): (&str, f64)) -> Option<DVector<f64>> {
     let model = base.extend(&[Arc::new(Hypothesis::pot(id, s))])?;
     let delta = if s < 0.99 { (0.01 * s).max(1e-4) } else { -(0.01 * s) };
     let mut values = vec![s + delta];
