@@ -63,3 +63,19 @@ fn the_autopilot_as_patched_is_consistent_with_its_own_recordings() {
     assert_eq!(d.verdict, Verdict::Consistent, "{:?}", causes(&d));
     assert!(d.causes.is_empty() && d.minor.is_empty());
 }
+
+/// With the paper's sampled controller (sample-holds: values kept from instant to instant) the
+/// engine takes no sensitivities, so the pot screen differences every pot and says why; the
+/// verdict on the patch's own recordings is the same.
+#[test]
+fn a_sampled_controller_is_screened_by_differences_and_says_why() {
+    let sampled = load(&dir().join("ideal.yaml"), &[dir().join("sampled.yaml")], &[]);
+    let m = Manifest::load(&dir().join("runs.yaml")).unwrap_or_else(|d| panic!("{d}"));
+    let set = synth(&sampled, &m, &rig(7)).expect("synth");
+    let d = super::run_on(&sampled, &set, &dir().join("hypotheses"), Default::default());
+    assert_eq!(d.verdict, Verdict::Consistent, "{:?}", causes(&d));
+    let [(why, pots)]: [(&String, &Vec<String>); 1] =
+        d.screen.differenced.iter().collect::<Vec<_>>().try_into().unwrap();
+    assert!(why.contains("keep a value from instant to instant") && why.contains("sampled"), "{why}");
+    assert!(pots.len() >= 4 && d.screen.singles.iter().all(|s| pots.contains(&s.pot)), "{pots:?}");
+}
