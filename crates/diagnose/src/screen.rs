@@ -88,7 +88,9 @@ pub fn screen(base: &Model, ctx: Context, baseline: &Fit) -> Result<Screen, SimE
     let pots: Vec<(String, f64)> =
         base.machine().pot_settings().into_iter().filter(|(id, _)| !reads_calibrated(id)).collect();
     let r0 = &baseline.r;
-    let exact = exact(base, ctx, baseline, &pots)?;
+    // A run the sensitivities fail on (the same run as the baseline's, so it should not)
+    // leaves every pot to its difference, as a pot whose difference fails is left out.
+    let exact = exact(base, ctx, baseline, &pots).unwrap_or_else(|e| vec![Err(e.to_string()); pots.len()]);
     let mut differenced = std::collections::BTreeMap::<String, Vec<String>>::new();
     for ((id, _), why) in pots.iter().zip(&exact) {
         if let Err(why) = why {
