@@ -19,6 +19,7 @@ use crate::model::{Model, SimError};
 use crate::nuisance::Context;
 use nalgebra::{DMatrix, DVector};
 use rayon::prelude::*;
+use std::collections::BTreeMap;
 use std::sync::Arc;
 
 /// One pot's screen.
@@ -64,7 +65,7 @@ pub struct Screen {
     pub singles: Vec<Screened>,
     pub pairs: Vec<Group>,
     pub triples: Vec<Group>,
-    pub differenced: std::collections::BTreeMap<String, Vec<String>>,
+    pub differenced: BTreeMap<String, Vec<String>>,
 }
 
 /// Groups are formed from at most this many pots (the strongest alone): 64 make 41 664 triples.
@@ -91,7 +92,7 @@ pub fn screen(base: &Model, ctx: Context, baseline: &Fit) -> Result<Screen, SimE
     // A run the sensitivities fail on (the same run as the baseline's, so it should not)
     // leaves every pot to its difference, as a pot whose difference fails is left out.
     let exact = exact(base, ctx, baseline, &pots).unwrap_or_else(|e| vec![Err(e.to_string()); pots.len()]);
-    let mut differenced = std::collections::BTreeMap::<String, Vec<String>>::new();
+    let mut differenced = BTreeMap::<String, Vec<String>>::new();
     for ((id, _), why) in pots.iter().zip(&exact) {
         if let Err(why) = why {
             differenced.entry(why.clone()).or_default().push(id.clone());

@@ -7,7 +7,7 @@
 //! all 33 pots chained (the diagnosis's pot screen), against forward differences of runs.
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use patchboard_engine::{BuildOptions, Machine, RunConfig, Way};
+use patchboard_engine::{BuildOptions, Machine, Run, RunConfig, Way};
 use patchboard_patch::{InputValue, Patch};
 use std::hint::black_box;
 use std::path::Path;
@@ -24,25 +24,12 @@ fn bench(c: &mut Criterion) {
     let m = Machine::build(&patch, &BuildOptions::default()).expect("it builds");
     assert!(m.program().is_native(), "this host should run native code");
     let cfg = RunConfig { t_end: 10.0, dt: 5e-4, sample: 0.01, ..RunConfig::default() };
-    let shifted: Vec<Machine> = POTS
-        .iter()
-        .map(|p| {
-            let mut q = m.clone();
-            q.set(p, InputValue::Number(q.number(p).unwrap() * (1.0 + 1e-6))).unwrap();
-            q
-        })
-        .collect();
+    let shifted = moved(&m, &POTS, 1.0 + 1e-6);
     let mut g = c.benchmark_group("fig4_jacobian_4_pots");
     g.sample_size(10);
     g.bench_function("run_alone", |b| b.iter(|| black_box(m.run(black_box(&cfg)).expect("runs"))));
     g.bench_function("sensitivities", |b| b.iter(|| black_box(m.run_sensitive(black_box(&cfg), &POTS).expect("runs"))));
-    g.bench_function("forward_differences", |b| {
-        b.iter(|| {
-            let base = m.run(&cfg).expect("runs");
-            let cols: Vec<_> = shifted.iter().map(|q| q.run(&cfg).expect("runs")).collect();
-            black_box((base, cols))
-        })
-    });
+    g.bench_function("forward_differences", |b| b.iter(|| black_box(forward(&m, &shifted, &cfg))));
     g.finish();
     // Both ways a stage's derivative is taken, around where the cheaper changes, and at twenty.
     for n in [2, 3, 6, 10, 20] {
@@ -60,28 +47,30 @@ fn bench(c: &mut Criterion) {
     // differences of whole runs the screen took before (the run and one a pot).
     let all: Vec<String> = m.pot_settings().into_iter().map(|(id, _)| id).collect();
     let all: Vec<&str> = all.iter().map(String::as_str).collect();
-    let moved: Vec<Machine> = all
-        .iter()
-        .map(|p| {
-            let mut q = m.clone();
-            q.set(p, InputValue::Number(q.number(p).unwrap() * 0.99)).unwrap();
-            q
-        })
-        .collect();
+    let moved = moved(&m, &all, 0.99);
     let mut g = c.benchmark_group("fig4_jacobian_all_pots");
     g.sample_size(10);
     g.bench_function("run_alone", |b| b.iter(|| black_box(m.run(black_box(&cfg)).expect("runs"))));
     g.bench_function("chained", |b| {
         b.iter(|| black_box(m.run_sensitive_by(black_box(&cfg), &all, Way::Chained).expect("runs")))
     });
-    g.bench_function("forward_differences", |b| {
-        b.iter(|| {
-            let base = m.run(&cfg).expect("runs");
-            let cols: Vec<_> = moved.iter().map(|q| q.run(&cfg).expect("runs")).collect();
-            black_box((base, cols))
-        })
-    });
+    g.bench_function("forward_differences", |b| b.iter(|| black_box(forward(&m, &moved, &cfg))));
     g.finish();
+}
+
+/// `m` with each pot of `pots` in turn set to `factor` times its dial.
+fn moved(m: &Machine, pots: &[&str], factor: f64) -> Vec<Machine> {
+    let set = |p: &&str| {
+        let mut q = m.clone();
+        q.set(p, InputValue::Number(q.number(p).unwrap() * factor)).unwrap();
+        q
+    };
+    pots.iter().map(set).collect()
+}
+
+/// What forward differences of whole runs simulate: the run, and each moved machine's.
+fn forward(m: &Machine, moved: &[Machine], cfg: &RunConfig) -> (Run, Vec<Run>) {
+    (m.run(cfg).expect("runs"), moved.iter().map(|q| q.run(cfg).expect("runs")).collect())
 }
 
 criterion_group!(benches, bench);
