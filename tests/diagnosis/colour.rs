@@ -41,3 +41,22 @@ fn an_effect_under_slow_noise_is_found_and_the_fit_is_not_called_partial() {
     assert!((v - 8.0e4).abs() < 0.15 * 8.0e4, "rd_c = {v}");
     coloured_on_every_channel(&d);
 }
+
+/// Under slow noise an effect added must pay the threshold in the evidence a sample is worth
+/// (`Search::charge`): pots and minor effects that only soak up the noise stay out, and a
+/// second effect that is there still pays.
+#[test]
+fn two_effects_under_slow_noise_are_both_named_and_nothing_else() {
+    let set = recordings(
+        &["rate_damping", "piston_leakage"],
+        &[("rd_c", 8.0e4), ("pl_cl", 0.008)],
+        &three(&[1.0, 0.6, 1.0], &PENS),
+        slow(8),
+    );
+    let d = run_diagnosis(&set);
+    let mut found = causes(&d);
+    found.sort();
+    assert_eq!(found, ["piston_leakage", "rate_damping"], "{:?}", d.verdict);
+    assert!(d.minor.is_empty(), "{:?}", d.minor.iter().map(|f| &f.hypothesis.id).collect::<Vec<_>>());
+    coloured_on_every_channel(&d);
+}

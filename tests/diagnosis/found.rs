@@ -31,6 +31,11 @@ fn hidden_rate_damping_is_named_and_recovered() {
     // where a lag acts on the reading (the recorder's lag among the hypotheses).
     assert!(d.jacobians.exact > 0, "{:?}", d.jacobians);
     assert!(d.jacobians.differenced.keys().any(|why| why.contains("lags the reading")), "{:?}", d.jacobians);
+    // pot_v is computed from each run's speed (speed_ratio²): no dial of the set, never freed.
+    let left: Vec<(&String, &Vec<String>)> = d.screen.left_out.iter().collect();
+    assert!(matches!(&left[..], [(why, ids)] if **ids == ["pot_v"] && why.contains("speed_ratio")), "{left:?}");
+    let frees_pot_v = d.ranking.iter().filter(|r| r.hypothesis.params.iter().any(|p| p.input == "pot_v"));
+    assert_eq!(frees_pot_v.count(), 0, "a ranking row frees pot_v");
 }
 
 #[test]

@@ -158,10 +158,20 @@ impl Search<'_> {
         mut e: Explored,
         mut x: Explanation,
     ) -> Result<(Diagnosis, Option<Model>), SimError> {
-        let (pred, noise_estimates) = self.judge_noise(ctx, &e, &mut x)?;
+        let white = self.noise.clone();
+        let (mut pred, mut noise_estimates) = self.judge_noise(ctx, &e, &mut x)?;
+        // Under coloured noise a BIC overstates how well the recordings tell explanations apart:
+        // each effect must pay in the evidence it is worth, and the noise is judged again at
+        // what is left.
+        let mut evidence = crate::colour::evidence_scale(&noise_estimates);
+        let effects = x.chosen.len();
+        x = self.paid_under(ctx, x, evidence)?;
+        if x.chosen.len() < effects {
+            self.noise = white;
+            (pred, noise_estimates) = self.judge_noise(ctx, &e, &mut x)?;
+            evidence = crate::colour::evidence_scale(&noise_estimates);
+        }
         let sigma = mean(&self.noise).max(1e-4);
-        // Under coloured noise a BIC overstates how well the recordings tell explanations apart.
-        let evidence = crate::colour::evidence_scale(&noise_estimates);
         let baseline_holdout = holdout(&self.base_model, ctx, &e.baseline.values)?;
         self.tick("held out the patch as it is");
         let (findings, extended_holdout) = self.findings(ctx, &e, &mut x, &baseline_holdout, sigma)?;

@@ -58,15 +58,33 @@ impl Search<'_> {
         Ok(self.better(x, other))
     }
 
+    /// What an effect added must pay in BIC: the threshold, in the evidence a sample is worth
+    /// under the noise the first explanation left (under slow noise a BIC overstates how well
+    /// the recordings tell explanations apart, and growth would chase the noise).
+    pub fn charge(&self) -> f64 {
+        self.opts.threshold / self.evidence.clamp(1e-6, 1.0)
+    }
+
+    /// What a sample is worth as evidence under the noise `x` leaves (the patch as it is where
+    /// it has no effect): `colour::evidence_scale` of the noise judged there.
+    pub fn evidence_at(&self, ctx: Context, e: &Explored, x: &Explanation) -> Result<f64, SimError> {
+        let pred = if x.chosen.is_empty() {
+            self.base_model.simulate(ctx.runs, &e.baseline.values)?
+        } else {
+            self.model_of(&x.chosen)?.simulate(ctx.runs, &x.fit.values)?
+        };
+        Ok(crate::colour::evidence_scale(&crate::colour::judged_noise(ctx, &pred, &self.noise)))
+    }
+
     /// Of two explanations, the one with more parameters where its BIC is lower by the
-    /// threshold (what an effect added must pay), else the other; with as many, the one that
+    /// charge (what an effect added must pay), else the other; with as many, the one that
     /// frees more pots likewise; with as many of both, the lower.
     pub fn better(&self, a: Explanation, b: Explanation) -> Explanation {
         let n = |x: &Explanation| x.chosen.iter().map(|h| h.params.len()).sum::<usize>();
         let pots = |x: &Explanation| {
             x.chosen.iter().filter(|h| matches!(h.effect, Effect::Pots(_))).map(|h| h.params.len()).sum::<usize>()
         };
-        let t = self.opts.threshold;
+        let t = self.charge();
         // More parameters must pay the threshold; with as many, so must more pots freed (a pot
         // a physical effect scales is the same change, and the effect names its reason).
         let wins = match n(&b).cmp(&n(&a)).then(pots(&b).cmp(&pots(&a))) {
@@ -96,7 +114,7 @@ impl Search<'_> {
             self.tick("combinations");
             let options = self.options(ctx, &x, self.keep(trials))?;
             match options.into_iter().min_by(|a, b| a.fit.bic.total_cmp(&b.fit.bic)) {
-                Some(y) if y.fit.bic < x.fit.bic - self.opts.threshold => x = y,
+                Some(y) if y.fit.bic < x.fit.bic - self.charge() => x = y,
                 _ => break,
             }
         }
@@ -109,7 +127,7 @@ impl Search<'_> {
     /// pot that only took up what they now explain (a recorder's lag, a pot or two a few
     /// tenths of a per cent off beside the one that is wrong).
     fn trimmed(&self, ctx: Context, mut x: Explanation) -> Result<Explanation, SimError> {
-        let dials = self.base_model.machine().pot_settings().len();
+        let dials = crate::dials::dials(&self.base_model, ctx.runs).free.len();
         loop {
             let mut trials = Vec::new();
             let mut k = 0;
@@ -134,14 +152,14 @@ impl Search<'_> {
                     (chosen, start)
                 })
                 .collect();
-            match self.cheapest_without(ctx, &x, without) {
+            match self.cheapest_without(ctx, &x, without, self.charge()) {
                 Some(y) => x = y,
                 None => return Ok(x),
             }
         }
     }
 
-    /// The hypotheses not yet in `x` whose score there says they could pay (half the threshold:
+    /// The hypotheses not yet in `x` whose score there says they could pay (half the charge:
     /// the score is a linear guess), the best few, each with its score, joint model and start.
     fn candidates(
         &self,
@@ -161,8 +179,8 @@ impl Search<'_> {
             })
             .collect();
         scored.sort_by(|a, b| b.0.total_cmp(&a.0));
-        let threshold = self.opts.threshold;
-        scored.retain(|(drop, h, _, _)| delta_bic(&x.fit, *drop, h.params.len()) + h.prior < -threshold / 2.0);
+        let charge = self.charge();
+        scored.retain(|(drop, h, _, _)| delta_bic(&x.fit, *drop, h.params.len()) + h.prior < -charge / 2.0);
         scored.truncate(self.opts.strategy.greedy);
         scored
     }
@@ -179,7 +197,7 @@ impl Search<'_> {
         };
         let mut options = Vec::new();
         for (h, fit, m) in trials {
-            let pays = fit.bic < x.fit.bic - self.opts.threshold;
+            let pays = fit.bic < x.fit.bic - self.charge();
             let mut chosen = x.chosen.clone();
             chosen.push(Arc::clone(&h));
             let validated = |fit: &Fit| self.validated(self.out_of_sample(&m, fit, ctx).unwrap_or(f64::NAN), now);
@@ -190,7 +208,7 @@ impl Search<'_> {
             if pays {
                 let y = self.prune(ctx, Explanation { chosen, fit, model: Some(m) })?;
                 if y.chosen.iter().any(|c| c.id == h.id) {
-                    options.push(self.paid_for(ctx, y, &h.id)?);
+                    options.push(self.paid_for(ctx, y, Some(&h.id), self.charge())?);
                 }
             }
         }
@@ -222,14 +240,20 @@ impl Search<'_> {
     }
 
     /// Drops from `x`, one at a time, the effect (other than `keep`) whose absence costs least,
-    /// while that costs less than the threshold of BIC: what was pruned for an effect added may
+    /// while that costs less than `charge` of BIC: what was pruned for an effect added may
     /// leave one chosen before it paying for nothing (a pot of a group that stood in for it).
-    fn paid_for(&self, ctx: Context, mut x: Explanation, keep: &str) -> Result<Explanation, SimError> {
+    fn paid_for(
+        &self,
+        ctx: Context,
+        mut x: Explanation,
+        keep: Option<&str>,
+        charge: f64,
+    ) -> Result<Explanation, SimError> {
         while x.chosen.len() > 1 {
             let starts: Vec<usize> =
                 x.chosen.iter().scan(0, |k, h| Some(std::mem::replace(k, *k + h.params.len()))).collect();
             let without: Vec<Reduced> = (0..x.chosen.len())
-                .filter(|&i| x.chosen[i].id != keep)
+                .filter(|&i| Some(x.chosen[i].id.as_str()) != keep)
                 .map(|i| {
                     let mut chosen = x.chosen.clone();
                     let gone = chosen.remove(i);
@@ -238,7 +262,7 @@ impl Search<'_> {
                     (chosen, start)
                 })
                 .collect();
-            match self.cheapest_without(ctx, &x, without) {
+            match self.cheapest_without(ctx, &x, without, charge) {
                 Some(y) => x = y,
                 None => break,
             }
@@ -246,10 +270,28 @@ impl Search<'_> {
         Ok(x)
     }
 
+    /// Under coloured noise a BIC overstates how well the recordings tell explanations apart: a
+    /// sample is worth `evidence` of an independent one (`colour::evidence_scale`). Each effect
+    /// of `x` must then pay the threshold in the evidence it brings, 1/`evidence` times the
+    /// threshold of BIC; the one whose absence costs least is dropped while one does not (slow
+    /// noise soaked up by a pot or two beside the effect that is there).
+    pub fn paid_under(&self, ctx: Context, x: Explanation, evidence: f64) -> Result<Explanation, SimError> {
+        if evidence >= 1.0 || x.chosen.len() < 2 {
+            return Ok(x);
+        }
+        self.paid_for(ctx, x, None, self.opts.threshold / evidence.clamp(1e-6, 1.0))
+    }
+
     /// Of `x` reduced each way of `without` (its effects, and where the fit starts), refitted
-    /// in parallel: the best by BIC where it costs less than the threshold against `x` and is
-    /// still distinct from its absence.
-    fn cheapest_without(&self, ctx: Context, x: &Explanation, without: Vec<Reduced>) -> Option<Explanation> {
+    /// in parallel: the best by BIC where it costs less than `charge` against `x` and is still
+    /// distinct from its absence.
+    fn cheapest_without(
+        &self,
+        ctx: Context,
+        x: &Explanation,
+        without: Vec<Reduced>,
+        charge: f64,
+    ) -> Option<Explanation> {
         let fitted: Vec<Result<Explanation, SimError>> = without
             .into_par_iter()
             .map(|(chosen, start)| {
@@ -260,7 +302,7 @@ impl Search<'_> {
         self.keep(fitted)
             .into_iter()
             .min_by(|a, b| a.fit.bic.total_cmp(&b.fit.bic))
-            .filter(|y| y.fit.bic < x.fit.bic + self.opts.threshold && distinct_from_absent(&y.chosen, &y.fit))
+            .filter(|y| y.fit.bic < x.fit.bic + charge && distinct_from_absent(&y.chosen, &y.fit))
     }
 
     /// Drops, while the explanation cannot be told from its absence, the first effect with a
@@ -292,8 +334,9 @@ impl Search<'_> {
                 Effect::Pots(_) if !strong.is_empty() => {
                     let pots: Vec<(&str, f64)> =
                         strong.iter().map(|&a| (h.params[a].input.as_str(), h.params[a].neutral)).collect();
-                    x.chosen[i] =
-                        Arc::new(Hypothesis::pots(&pots).among(self.base_model.machine().pot_settings().len()));
+                    x.chosen[i] = Arc::new(
+                        Hypothesis::pots(&pots).among(crate::dials::dials(&self.base_model, ctx.runs).free.len()),
+                    );
                     let kept: Vec<f64> = strong.iter().map(|&a| start[k + a]).collect();
                     start.splice(k..k + members.len(), kept);
                 }

@@ -28,6 +28,7 @@ pub mod charts;
 pub mod colour;
 mod conclude;
 pub mod diagnosis;
+pub mod dials;
 pub mod experiment;
 pub mod extended;
 pub mod fit;

@@ -280,6 +280,12 @@ fn screened(s: &mut String, d: &Diagnosis) {
                 writeln!(s, "\nSensitivities by differences of runs, not the engine's ({}): {why}.", pots.join(", "));
         }
     }
+    if d.screen.singles.is_empty() && !d.screen.left_out.is_empty() {
+        s.push_str("\n## Pots screened\n");
+    }
+    for (why, pots) in &d.screen.left_out {
+        let _ = writeln!(s, "\nNot screened as dials ({}): {why}.", pots.join(", "));
+    }
 }
 
 /// The offsets and drifts read, run by run.

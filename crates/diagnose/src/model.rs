@@ -132,6 +132,8 @@ pub struct Model {
     cal_at: Vec<f64>,
     jacobians: Arc<Mutex<Jacobians>>,
     refused: Arc<Mutex<BTreeMap<String, String>>>,
+    /// Which number a pot with both a setting and an expression runs with.
+    pots: PotMode,
 }
 
 impl Model {
@@ -161,6 +163,7 @@ impl Model {
             calibration: Arc::clone(&opts.calibration),
             jacobians: Arc::clone(&opts.jacobians),
             refused: Arc::clone(&opts.refused),
+            pots: opts.pots,
         })
     }
 
@@ -212,6 +215,11 @@ impl Model {
         &self.machine
     }
 
+    /// Which number a pot with both a setting and an expression runs with.
+    pub fn pot_mode(&self) -> PotMode {
+        self.pots
+    }
+
     /// What the information criterion charges for the choice of these hypotheses.
     pub fn prior(&self) -> f64 {
         self.hypotheses.iter().map(|h| h.prior).sum()
@@ -260,6 +268,7 @@ impl Model {
             cal_at: self.cal_at.clone(),
             jacobians: Arc::clone(&self.jacobians),
             refused: Arc::clone(&self.refused),
+            pots: self.pots,
         })
     }
 

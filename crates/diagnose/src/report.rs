@@ -323,6 +323,7 @@ pub fn json(d: &Diagnosis, symptoms: &[ChannelSymptoms], sentences: &[String], p
         "pairs": d.screen.pairs.iter().map(group).collect::<Vec<_>>(),
         "triples": d.screen.triples.iter().map(group).collect::<Vec<_>>(),
         "differenced": d.screen.differenced,
+        "left_out": d.screen.left_out,
     });
     json!({
         "verdict": d.verdict.as_str(),

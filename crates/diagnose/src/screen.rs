@@ -13,6 +13,7 @@
 //! single pots, pairs and triples are then fitted properly, as hypotheses beside the others.
 
 use crate::catalogue::{pot_param, Hypothesis};
+use crate::dials::{dials, Dials};
 use crate::fit::Fit;
 use crate::jacobian::Columns;
 use crate::model::{Model, SimError};
@@ -66,6 +67,8 @@ pub struct Screen {
     pub pairs: Vec<Group>,
     pub triples: Vec<Group>,
     pub differenced: BTreeMap<String, Vec<String>>,
+    /// The pots not screened, by why ([`crate::dials`]): no dial turned once for the set.
+    pub left_out: BTreeMap<String, Vec<String>>,
 }
 
 /// Groups are formed from at most this many pots (the strongest alone): 64 make 41 664 triples.
@@ -77,17 +80,7 @@ const KEEP: usize = 3;
 
 /// Screens every pot of `base` against the baseline fit.
 pub fn screen(base: &Model, ctx: Context, baseline: &Fit) -> Result<Screen, SimError> {
-    // A pot whose expression reads a calibrated constant is the calibration's to move: freed,
-    // it would be a recalibration, not a cause.
-    let calibrated: Vec<&str> = base.calibration().params.iter().map(|c| c.param.input.as_str()).collect();
-    let patch = base.machine().patch();
-    let reads_calibrated = |id: &str| {
-        let e = patch.component(id).and_then(|c| c.field("expression")).and_then(|e| e.as_str());
-        e.and_then(|e| patchboard_patch::expr::Expr::parse(e).ok())
-            .is_some_and(|e| e.names().iter().any(|n| calibrated.contains(n)))
-    };
-    let pots: Vec<(String, f64)> =
-        base.machine().pot_settings().into_iter().filter(|(id, _)| !reads_calibrated(id)).collect();
+    let Dials { free: pots, left_out } = dials(base, ctx.runs);
     let r0 = &baseline.r;
     // A run the sensitivities fail on (the same run as the baseline's, so it should not)
     // leaves every pot to its difference, as a pot whose difference fails is left out.
@@ -134,7 +127,7 @@ pub fn screen(base: &Model, ctx: Context, baseline: &Fit) -> Result<Screen, SimE
     }
     let groups = groups(&columns[..pool], r0);
     let singles = columns.into_iter().map(|(s, _)| s).collect();
-    Ok(Screen { singles, pairs: groups.0, triples: groups.1, differenced })
+    Ok(Screen { singles, pairs: groups.0, triples: groups.1, differenced, left_out })
 }
 
 /// Every pot's column at its dial from the engine's sensitivities, all of them in one

@@ -67,6 +67,7 @@ pub fn diagnose(base: &Patch, set: &RecordingSet, opts: &Options) -> Result<Diag
         costs: Vec::new(),
         done: AtomicUsize::new(0),
         skipped: Default::default(),
+        evidence: 1.0,
     };
     // The rig's nuisances: when left to the diagnosis (auto), the explanation is found with
     // per-run offsets and no drift; the channels on which it leaves a trend worth its
@@ -88,6 +89,7 @@ pub fn diagnose(base: &Patch, set: &RecordingSet, opts: &Options) -> Result<Diag
     };
     let e = w.explore(ctx)?;
     let x = w.first(&e);
+    w.evidence = w.evidence_at(ctx, &e, &x)?;
     let x = w.grown(ctx, &e, x)?;
     w.cost("effects added jointly");
     let drifts = match given.drift {

@@ -34,6 +34,10 @@ pub(crate) struct Search<'a> {
     pub done: AtomicUsize,
     /// Why hypotheses or combinations were left out (the patch refused their values).
     pub skipped: std::sync::Mutex<Vec<String>>,
+    /// What a sample is worth as evidence under the noise the first explanation leaves
+    /// (`colour::evidence_scale`: 1 under white noise): an effect added pays the threshold in
+    /// it ([`Search::charge`]).
+    pub evidence: f64,
 }
 
 /// An explanation: its effects, their joint fit and its model.
@@ -166,7 +170,7 @@ impl Search<'_> {
         // The pots the screen suspects most, each scanned over its dial with the point where the
         // screen's Gauss–Newton step lands.
         let mut wanted: BTreeMap<String, Vec<f64>> = BTreeMap::new();
-        let dials = self.base_model.machine().pot_settings().len();
+        let dials = crate::dials::dials(&self.base_model, ctx.runs).free.len();
         for s in screened.singles.iter().take(self.opts.pots_fitted) {
             let h = Hypothesis::pot(&s.pot, s.setting).among(dials);
             wanted.insert(h.id.clone(), vec![s.wanted]);
