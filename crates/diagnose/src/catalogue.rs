@@ -27,6 +27,16 @@ pub struct Param {
     pub neutral: f64,
 }
 
+impl Param {
+    /// Whether `v` sits on an end of the range (within a thousandth of it) and away from the
+    /// neutral value: the fit may want more than the range allows.
+    pub fn on_end(&self, v: f64) -> bool {
+        let span = (self.hi - self.lo).abs().max(1e-300);
+        let on = (v - self.lo).abs() <= 1e-3 * span || (self.hi - v).abs() <= 1e-3 * span;
+        on && (v - self.neutral).abs() > 1e-3 * span
+    }
+}
+
 /// What a hypothesis changes.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Effect {
@@ -245,4 +255,19 @@ fn read_hypothesis(path: &Path) -> Result<Hypothesis, Diagnostics> {
         params,
         prior: 0.0,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Param;
+
+    #[test]
+    fn a_value_on_an_end_of_its_range_away_from_neutral_is_marked() {
+        let p = Param { symbol: "share".into(), input: "x".into(), unit: "1".into(), lo: 0.0, hi: 1.0, neutral: 0.0 };
+        assert!(p.on_end(1.0) && p.on_end(0.9995), "the top end, within a thousandth of the range");
+        assert!(!p.on_end(0.0), "the bottom end is the neutral value: the effect absent");
+        assert!(!p.on_end(0.5) && !p.on_end(0.998));
+        let q = Param { neutral: 1.0, ..p };
+        assert!(q.on_end(0.0) && !q.on_end(1.0));
+    }
 }

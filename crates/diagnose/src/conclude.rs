@@ -309,11 +309,7 @@ fn at_bound(causes: &[Finding]) -> Vec<String> {
     causes
         .iter()
         .flat_map(|f| f.params().map(move |(p, v, _)| (&f.hypothesis, p, v)))
-        .filter(|(_, p, v)| {
-            let span = (p.hi - p.lo).abs().max(1e-300);
-            let on = (v - p.lo).abs() <= 1e-3 * span || (p.hi - v).abs() <= 1e-3 * span;
-            on && (v - p.neutral).abs() > 1e-3 * span
-        })
+        .filter(|(_, p, v)| p.on_end(*v))
         .map(|(h, p, v)| {
             let (lo, hi) = (crate::numbers::sig(p.lo), crate::numbers::sig(p.hi));
             let range = match h.effect {

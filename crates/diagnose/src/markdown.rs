@@ -240,7 +240,10 @@ fn ranking(s: &mut String, d: &Diagnosis) {
             .params
             .iter()
             .zip(&r.fit.values)
-            .map(|(p, v)| format!("{} = {}{}", p.symbol, sig(*v), unit_suffix(&p.unit)))
+            .map(|(p, v)| {
+                let end = if p.on_end(*v) { " (on its range's end)" } else { "" };
+                format!("{} = {}{}{end}", p.symbol, sig(*v), unit_suffix(&p.unit))
+            })
             .collect();
         let _ = writeln!(
             s,

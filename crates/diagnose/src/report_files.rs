@@ -71,7 +71,9 @@ pub fn summary(d: &Diagnosis, reported: &Reported, patch: &Patch) -> String {
             .params
             .iter()
             .zip(&r.fit.values)
-            .map(|(p, v)| format!("{} = {}", p.symbol, report::sig(*v)))
+            .map(|(p, v)| {
+                format!("{} = {}{}", p.symbol, report::sig(*v), if p.on_end(*v) { " (range end)" } else { "" })
+            })
             .collect();
         let held_out = format!("{:.2} %", 100.0 * r.holdout);
         s.push_str(&format!(
