@@ -47,6 +47,16 @@ pub struct Fit {
     pub rows: Vec<usize>,
 }
 
+impl Fit {
+    /// Without what only the linearised hold-out reads (the Jacobian, each row's run), once it
+    /// has been read: on long records at high rates a ranking's Jacobians are gigabytes.
+    pub fn lightened(mut self) -> Fit {
+        self.jac = None;
+        self.rows = Vec::new();
+        self
+    }
+}
+
 /// A model against a recording set, as the optimiser sees it.
 struct Posed<'a> {
     model: &'a Model,

@@ -41,7 +41,7 @@ impl Model {
         if let Some(why) = per_run.iter().flatten().find_map(|(_, d)| d.as_ref().err()) {
             return Ok(Err(why.clone()));
         }
-        let cols: Result<Vec<_>, String> = self.assemble(ctx, values.len(), &per_run).into_iter().collect();
+        let cols: Result<Vec<_>, String> = self.assemble(ctx, values.len(), per_run).into_iter().collect();
         Ok(cols.map(|c| DMatrix::from_columns(&c)))
     }
 
@@ -50,7 +50,7 @@ impl Model {
     /// each run with their sensitivities, however many the others are.
     pub fn columns(&self, ctx: Context, values: &[f64]) -> Result<Columns, SimError> {
         Ok(match self.per_run(ctx, values)? {
-            Ok(per_run) => self.assemble(ctx, values.len(), &per_run),
+            Ok(per_run) => self.assemble(ctx, values.len(), per_run),
             Err(why) => vec![Err(why); values.len()],
         })
     }
@@ -67,8 +67,10 @@ impl Model {
         Ok(Ok(per_run))
     }
 
-    /// The residuals' columns from the runs' derivatives, through the nuisances and priors.
-    fn assemble(&self, ctx: Context, params: usize, per_run: &[RunColumns]) -> Columns {
+    /// The residuals' columns from the runs' derivatives, through the nuisances and priors;
+    /// each run's derivative along a parameter is dropped once its column is made (on a long
+    /// record at a high rate they are most of the memory a diagnosis takes).
+    fn assemble(&self, ctx: Context, params: usize, per_run: Vec<RunColumns>) -> Columns {
         let prior = self.prior_rows();
         // A run a parameter does not act on: nought on the channels a pen records, as a
         // prediction has them.
@@ -80,11 +82,21 @@ impl Model {
                 recorded.map(|(c, m)| (c.clone(), vec![0.0; m.len()])).collect()
             })
             .collect();
-        let column = |j: usize| -> Result<DVector<f64>, String> {
-            let mut dpred = Vec::with_capacity(per_run.len());
-            for (cols, zero) in per_run.iter().zip(&zeros) {
-                dpred.push(match cols.iter().find(|(c, _)| *c == j) {
-                    Some((_, d)) => d.clone()?,
+        let mut by_param: Vec<Vec<Option<Result<Prediction, String>>>> = per_run
+            .into_iter()
+            .map(|cols| {
+                let mut row: Vec<Option<Result<Prediction, String>>> = (0..params).map(|_| None).collect();
+                for (j, d) in cols.into_iter().filter(|(j, _)| *j < params) {
+                    row[j] = Some(d);
+                }
+                row
+            })
+            .collect();
+        let mut column = |j: usize| -> Result<DVector<f64>, String> {
+            let mut dpred = Vec::with_capacity(by_param.len());
+            for (row, zero) in by_param.iter_mut().zip(&zeros) {
+                dpred.push(match row[j].take() {
+                    Some(d) => d?,
                     None => zero.clone(),
                 });
             }
@@ -92,7 +104,7 @@ impl Model {
             col.extend(prior.iter().map(|(k, w)| if *k == j { ctx.sigma * w } else { 0.0 }));
             Ok(DVector::from_vec(col))
         };
-        (0..params).map(column).collect()
+        (0..params).map(&mut column).collect()
     }
 
     /// The run input each parameter sets, with the run it is limited to; none when one acts

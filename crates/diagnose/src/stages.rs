@@ -276,7 +276,8 @@ impl Search<'_> {
                 let f = if promising || h.is_measurement() { fit_from_scan(&m, ctx, &scan.values, 4)? } else { scan };
                 self.tick(&format!("fitted {}", h.id));
                 let ho = self.ranked_holdout(&m, &f, ctx);
-                Ok((Ranked { hypothesis: h, delta_bic: f.bic - baseline.bic, holdout: ho, fit: f }, m))
+                let fit = f.lightened();
+                Ok((Ranked { hypothesis: h, delta_bic: fit.bic - baseline.bic, holdout: ho, fit }, m))
             })
             .collect()
     }
@@ -314,7 +315,8 @@ impl Search<'_> {
                     }
                 };
                 let holdout = this.ranked_holdout(&m, &f, ctx);
-                Ok((Ranked { delta_bic: f.bic - baseline, holdout, fit: f, hypothesis: r.hypothesis }, Some(m)))
+                let fit = f.lightened();
+                Ok((Ranked { delta_bic: fit.bic - baseline, holdout, fit, hypothesis: r.hypothesis }, Some(m)))
             })
             .collect();
         let mut pairs: Vec<(Ranked, Option<Model>)> = self.keep(pairs);

@@ -71,6 +71,10 @@ fn phases(run: &Measured, breaks: &[f64]) -> Vec<usize> {
 }
 
 /// The strongest oscillation between 0.5 and 10 Hz in a detrended window: (Hz, peak-to-peak).
+/// Each trial frequency's amplitude is the window's Fourier sum at it; on records sampled
+/// faster than twice [`BIN`], the detrended samples are first averaged over bins of that width
+/// (a box of 2.5 ms passes 10 Hz at 0.999 of its amplitude), so that a 20 kHz record costs
+/// what one of 400 Hz does.
 pub fn oscillation(t: &[f64], x: &[f64]) -> Option<(f64, f64)> {
     if x.len() < 64 {
         return None;
@@ -82,18 +86,55 @@ pub fn oscillation(t: &[f64], x: &[f64]) -> Option<(f64, f64)> {
     let d: Vec<f64> = t.iter().zip(x).map(|(t, x)| x - xm - slope * (t - tm)).collect();
     let span = t[t.len() - 1] - t[0];
     let nyquist = 0.5 * (t.len() - 1) as f64 / span.max(1e-9);
+    let (tb, db, w) = binned(t, &d, span);
+    let total: f64 = w.iter().sum();
     let mut best = (0.0, 0.0);
     let mut f = 0.5;
     while f <= 10.0f64.min(0.8 * nyquist) {
-        let w = 2.0 * std::f64::consts::PI * f;
-        let (c, s) = t.iter().zip(&d).fold((0.0, 0.0), |(c, s), (t, x)| (c + x * (w * t).cos(), s + x * (w * t).sin()));
-        let amp = 2.0 * (c * c + s * s).sqrt() / n;
+        let om = 2.0 * std::f64::consts::PI * f;
+        let (c, s) = tb.iter().zip(&db).zip(&w).fold((0.0, 0.0), |(c, s), ((t, x), w)| {
+            let (sin, cos) = (om * t).sin_cos();
+            (c + w * x * cos, s + w * x * sin)
+        });
+        let amp = 2.0 * (c * c + s * s).sqrt() / total;
         if amp > best.1 {
             best = (f, amp);
         }
         f += 1.0 / span.max(1.0) / 2.0;
     }
     (best.1 > 0.0).then_some((best.0, 2.0 * best.1))
+}
+
+/// The width of the bins a fast record's samples are averaged over before its oscillation is
+/// sought: 2.5 ms, a 40th of the period of the fastest oscillation sought.
+pub const BIN: f64 = 2.5e-3;
+
+/// `(t, d)` as the Fourier sums read them: each sample with weight 1, or, where the samples
+/// come faster than two to a [`BIN`] on average, each bin's mean instant and value with its
+/// count as weight.
+fn binned(t: &[f64], d: &[f64], span: f64) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
+    if span / (t.len() - 1).max(1) as f64 >= BIN / 2.0 {
+        return (t.to_vec(), d.to_vec(), vec![1.0; t.len()]);
+    }
+    let (mut tb, mut db, mut w) = (Vec::new(), Vec::new(), Vec::new());
+    let (t0, mut k, mut acc) = (t[0], None, (0.0, 0.0, 0.0));
+    for (t, x) in t.iter().zip(d) {
+        let bin = ((t - t0) / BIN).floor() as i64;
+        if k.is_some_and(|k| k != bin) {
+            tb.push(acc.0 / acc.2);
+            db.push(acc.1 / acc.2);
+            w.push(acc.2);
+            acc = (0.0, 0.0, 0.0);
+        }
+        k = Some(bin);
+        acc = (acc.0 + t, acc.1 + x, acc.2 + 1.0);
+    }
+    if acc.2 > 0.0 {
+        tb.push(acc.0 / acc.2);
+        db.push(acc.1 / acc.2);
+        w.push(acc.2);
+    }
+    (tb, db, w)
 }
 
 fn larger(a: Option<(f64, f64)>, b: Option<(f64, f64)>) -> Option<(f64, f64)> {
@@ -212,4 +253,26 @@ pub fn describe(symptoms: &[ChannelSymptoms], noise: &BTreeMap<String, f64>, sca
         }
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::oscillation;
+
+    /// A 3 Hz sine of amplitude 0.2 on a ramp, over 4 s.
+    fn sine(rate: f64) -> (Vec<f64>, Vec<f64>) {
+        let t: Vec<f64> = (0..(4.0 * rate) as usize).map(|k| k as f64 / rate).collect();
+        let x = t.iter().map(|t| 0.05 * t + 0.2 * (2.0 * std::f64::consts::PI * 3.0 * t).sin()).collect();
+        (t, x)
+    }
+
+    #[test]
+    fn an_oscillation_is_found_alike_at_100_hz_and_averaged_over_bins_at_20_khz() {
+        for rate in [100.0, 20_000.0] {
+            let (t, x) = sine(rate);
+            let (f, pp) = oscillation(&t, &x).expect("an oscillation");
+            assert!((f - 3.0).abs() < 0.07, "{rate} Hz: {f} Hz, the trial nearest 3 Hz");
+            assert!((pp - 0.4).abs() < 0.004, "{rate} Hz: peak-to-peak {pp}");
+        }
+    }
 }
