@@ -157,13 +157,14 @@ impl Model {
         };
         check(&s.run, &cfg, &r.name)?;
         let t: Arc<[f64]> = Arc::clone(cfg.instants.as_ref().expect("set"));
-        let column = |sens: &patchboard_engine::Sensitivity| match &sens.recording {
+        let column = |sens: patchboard_engine::Sensitivity| match &sens.recording {
             Ok(rec) => {
                 let read = Simulated::new(rec, Arc::clone(&t), None, false);
                 Ok(r.channels.keys().filter_map(|c| Some((c.clone(), read.read(c, &[])?))).collect())
             }
             Err(why) => Err(format!("run `{}`, `{}`: {why}", r.name, sens.name)),
         };
-        Ok(acting.iter().zip(&s.sensitivities).map(|((j, _), sens)| (*j, column(sens))).collect())
+        // Each recording of every pen dropped once its channels are read.
+        Ok(acting.iter().zip(s.sensitivities).map(|((j, _), sens)| (*j, column(sens))).collect())
     }
 }
