@@ -72,9 +72,9 @@ fn phases(run: &Measured, breaks: &[f64]) -> Vec<usize> {
 
 /// The strongest oscillation between 0.5 and 10 Hz in a detrended window: (Hz, peak-to-peak).
 /// Each trial frequency's amplitude is the window's Fourier sum at it; on records sampled
-/// faster than twice [`BIN`], the detrended samples are first averaged over bins of that width
-/// (a box of 2.5 ms passes 10 Hz at 0.999 of its amplitude), so that a 20 kHz record costs
-/// what one of 400 Hz does.
+/// faster than two samples to a [`BIN`] (800 Hz), the detrended samples are first averaged
+/// over bins of that width (a box of 2.5 ms passes 10 Hz at 0.999 of its amplitude), so that
+/// a 20 kHz record costs what one of 400 Hz does.
 pub fn oscillation(t: &[f64], x: &[f64]) -> Option<(f64, f64)> {
     if x.len() < 64 {
         return None;
