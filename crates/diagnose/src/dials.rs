@@ -52,10 +52,11 @@ pub fn dials(model: &Model, runs: &[Measured]) -> Dials {
         let read = |of: &dyn Fn(&str) -> bool| -> Vec<&str> { names.iter().copied().filter(|n| of(n)).collect() };
         let numbers: Vec<f64> = per_run.iter().map(|s| s[i].1).collect();
         let (lo, hi) = numbers.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), x| (l.min(*x), h.max(*x)));
-        let why = if !read(&|n| calibrated.contains(&n)).is_empty() {
+        let fitted = read(&|n| calibrated.contains(&n));
+        let why = if !fitted.is_empty() {
             format!(
                 "computed from constants the calibration fits ({}): freed, a dial would recalibrate, not find a cause",
-                read(&|n| calibrated.contains(&n)).join(", ")
+                fitted.join(", ")
             )
         } else if hi - lo > 1e-12 * hi.abs().max(1e-12) {
             let inputs = read(&|n| patch.input(n).is_some());

@@ -62,7 +62,12 @@ impl Search<'_> {
     /// under the noise the first explanation left (under slow noise a BIC overstates how well
     /// the recordings tell explanations apart, and growth would chase the noise).
     pub fn charge(&self) -> f64 {
-        self.opts.threshold / self.evidence.clamp(1e-6, 1.0)
+        self.charge_at(self.evidence)
+    }
+
+    /// The threshold in the evidence a sample is worth, `evidence`.
+    fn charge_at(&self, evidence: f64) -> f64 {
+        self.opts.threshold / evidence.clamp(1e-6, 1.0)
     }
 
     /// What a sample is worth as evidence under the noise `x` leaves (the patch as it is where
@@ -127,7 +132,7 @@ impl Search<'_> {
     /// pot that only took up what they now explain (a recorder's lag, a pot or two a few
     /// tenths of a per cent off beside the one that is wrong).
     fn trimmed(&self, ctx: Context, mut x: Explanation) -> Result<Explanation, SimError> {
-        let dials = crate::dials::dials(&self.base_model, ctx.runs).free.len();
+        let dials = self.dials.free.len();
         loop {
             let mut trials = Vec::new();
             let mut k = 0;
@@ -279,7 +284,7 @@ impl Search<'_> {
         if evidence >= 1.0 || x.chosen.len() < 2 {
             return Ok(x);
         }
-        self.paid_for(ctx, x, None, self.opts.threshold / evidence.clamp(1e-6, 1.0))
+        self.paid_for(ctx, x, None, self.charge_at(evidence))
     }
 
     /// Of `x` reduced each way of `without` (its effects, and where the fit starts), refitted
@@ -334,9 +339,7 @@ impl Search<'_> {
                 Effect::Pots(_) if !strong.is_empty() => {
                     let pots: Vec<(&str, f64)> =
                         strong.iter().map(|&a| (h.params[a].input.as_str(), h.params[a].neutral)).collect();
-                    x.chosen[i] = Arc::new(
-                        Hypothesis::pots(&pots).among(crate::dials::dials(&self.base_model, ctx.runs).free.len()),
-                    );
+                    x.chosen[i] = Arc::new(Hypothesis::pots(&pots).among(self.dials.free.len()));
                     let kept: Vec<f64> = strong.iter().map(|&a| start[k + a]).collect();
                     start.splice(k..k + members.len(), kept);
                 }

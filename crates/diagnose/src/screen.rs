@@ -13,7 +13,7 @@
 //! single pots, pairs and triples are then fitted properly, as hypotheses beside the others.
 
 use crate::catalogue::{pot_param, Hypothesis};
-use crate::dials::{dials, Dials};
+use crate::dials::Dials;
 use crate::fit::Fit;
 use crate::jacobian::Columns;
 use crate::model::{Model, SimError};
@@ -78,13 +78,14 @@ const KEPT: usize = 50_000_000;
 /// How many of the best pairs and triples are kept.
 const KEEP: usize = 3;
 
-/// Screens every pot of `base` against the baseline fit.
-pub fn screen(base: &Model, ctx: Context, baseline: &Fit) -> Result<Screen, SimError> {
-    let Dials { free: pots, left_out } = dials(base, ctx.runs);
+/// Screens every pot of `base` that is a dial of the set (`dials`, [`crate::dials::dials`])
+/// against the baseline fit.
+pub fn screen(base: &Model, ctx: Context, baseline: &Fit, dials: &Dials) -> Result<Screen, SimError> {
+    let (pots, left_out) = (&dials.free, dials.left_out.clone());
     let r0 = &baseline.r;
     // A run the sensitivities fail on (the same run as the baseline's, so it should not)
     // leaves every pot to its difference, as a pot whose difference fails is left out.
-    let exact = exact(base, ctx, baseline, &pots).unwrap_or_else(|e| vec![Err(e.to_string()); pots.len()]);
+    let exact = exact(base, ctx, baseline, pots).unwrap_or_else(|e| vec![Err(e.to_string()); pots.len()]);
     let mut differenced = BTreeMap::<String, Vec<String>>::new();
     for ((id, _), why) in pots.iter().zip(&exact) {
         if let Err(why) = why {

@@ -68,6 +68,7 @@ pub fn diagnose(base: &Patch, set: &RecordingSet, opts: &Options) -> Result<Diag
         done: AtomicUsize::new(0),
         skipped: Default::default(),
         evidence: 1.0,
+        dials: Default::default(),
     };
     // The rig's nuisances: when left to the diagnosis (auto), the explanation is found with
     // per-run offsets and no drift; the channels on which it leaves a trend worth its

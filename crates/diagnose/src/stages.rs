@@ -6,6 +6,7 @@
 use crate::catalogue::{choice_prior, Effect, Hypothesis};
 use crate::diagnosis::Options;
 use crate::diagnosis::Ranked;
+use crate::dials::Dials;
 use crate::fit::{finish, fit, fit_from_scan, holdout_linear, linear_point, mean, scan_only, Fit};
 use crate::model::{Model, ModelOptions, SimError};
 use crate::nuisance::Context;
@@ -38,6 +39,9 @@ pub(crate) struct Search<'a> {
     /// (`colour::evidence_scale`: 1 under white noise): an effect added pays the threshold in
     /// it ([`Search::charge`]).
     pub evidence: f64,
+    /// The pots that are dials of the set, sorted once the calibration is where the search
+    /// starts ([`crate::dials::dials`]).
+    pub dials: Dials,
 }
 
 /// An explanation: its effects, their joint fit and its model.
@@ -155,8 +159,12 @@ impl Search<'_> {
             self.mopts.calibrated = Some(Arc::new(self.base_model.neutral()));
         }
         self.tick("the patch as it is");
-        let screened =
-            if self.opts.pots_fitted > 0 { screen(&self.base_model, ctx, &baseline)? } else { Screen::default() };
+        self.dials = crate::dials::dials(&self.base_model, ctx.runs);
+        let screened = if self.opts.pots_fitted > 0 {
+            screen(&self.base_model, ctx, &baseline, &self.dials)?
+        } else {
+            Screen::default()
+        };
         self.tick("pots screened");
         self.cost("the patch as it is and the pot screen");
         let mut hypotheses: Vec<Arc<Hypothesis>> = self.opts.catalogue.hypotheses.clone();
@@ -170,7 +178,7 @@ impl Search<'_> {
         // The pots the screen suspects most, each scanned over its dial with the point where the
         // screen's Gauss–Newton step lands.
         let mut wanted: BTreeMap<String, Vec<f64>> = BTreeMap::new();
-        let dials = crate::dials::dials(&self.base_model, ctx.runs).free.len();
+        let dials = self.dials.free.len();
         for s in screened.singles.iter().take(self.opts.pots_fitted) {
             let h = Hypothesis::pot(&s.pot, s.setting).among(dials);
             wanted.insert(h.id.clone(), vec![s.wanted]);
