@@ -320,3 +320,34 @@ fn a_called_back_block_is_chained_by_its_own_partials() {
         assert!(gap < 1e-6, "{way:?}: {gap:e} of its largest value from central differences");
     }
 }
+
+/// A dead zone biased by two signals (as Figure 4's valve band is set by pots 6 and 7) moves
+/// with its edges where the output is past them: each input's partial is the value's slope,
+/// above, within and below the band, for gains of either sign.
+#[test]
+fn a_biased_dead_zones_partials_are_its_values_slope() {
+    use patchboard_engine::components::dead_zone::DeadZone;
+    use patchboard_engine::components::{At, Component, Term};
+    let (input, up, lo) = (Term { src: 0, gain: -1.5 }, Term { src: 1, gain: 0.2 }, Term { src: 2, gain: -0.3 });
+    let block = DeadZone { input, width: 0.0, bias: Some((up, lo)) };
+    let (sw, held) = ([], []);
+    let mut sides = [0; 3];
+    for u in [-0.61, -0.2, 0.013, 0.21, 0.58] {
+        for (a, c) in [(0.5, 0.7), (-0.4, 0.7), (0.5, -0.5), (-0.4, -0.5)] {
+            let v = [u, a, c];
+            let value = |v: &[f64]| block.value(&At { tp: 0.0, pp: 0.0, v, sw: &sw, held: &held });
+            let mut got = [f64::NAN; 3];
+            assert!(block.partials(&At { tp: 0.0, pp: 0.0, v: &v, sw: &sw, held: &held }, &mut got));
+            for (j, got) in got.iter().enumerate() {
+                let h = 1e-7;
+                let (mut plus, mut minus) = (v, v);
+                plus[j] += h;
+                minus[j] -= h;
+                let want = (value(&plus) - value(&minus)) / (2.0 * h);
+                assert!((got - want).abs() < 1e-6, "∂/∂v{j} at {v:?}: {got} against {want}");
+            }
+            sides[usize::from(value(&v) > 0.0) + usize::from(value(&v) != 0.0)] += 1;
+        }
+    }
+    assert!(sides.iter().all(|n| *n > 0), "below, within and above the band: {sides:?}");
+}

@@ -141,6 +141,14 @@ pub trait Component: Debug + Send + Sync + Object {
         false
     }
 
+    /// Native code for [`Component::partials`] where it gives them: one value per input, the
+    /// same numbers to the bit, read from the block's laid-out numbers (the emitter is at their
+    /// start, [`Emitter::rewind`] goes back to it). `None`: native code takes them by
+    /// differences of the block's inline code, as the interpreter does of its value.
+    fn emit_partials(&self, _e: &mut Emitter) -> Option<Vec<Value>> {
+        None
+    }
+
     /// Whether [`Component::partials`] are the same at every point (a linear block's), so a
     /// run takes them once.
     fn linear(&self) -> bool {

@@ -94,11 +94,55 @@ impl Component for DeadZone {
             0.0
         }
     }
-    /// The gain beyond the band, nought within it (a band set by signals: by differences).
+    /// The gain beyond the band, nought within it; a band set by signals moves the output
+    /// by its edge's slope on the side the output is past (y = u − |d₊| above it, u + |d₋|
+    /// below it), the side `abs` takes at nought.
     fn partials(&self, at: &At, d: &mut [f64]) -> bool {
-        let u = self.input.read(at.v);
-        d[0] = if self.bias.is_none() && u.abs() > self.width { self.input.gain } else { 0.0 };
-        self.bias.is_none()
+        let v = at.v;
+        let u = self.input.read(v);
+        let unit = |x: f64| if x < 0.0 { -1.0 } else { 1.0 };
+        let Some((a, c)) = self.bias else {
+            d[0] = if u.abs() > self.width { self.input.gain } else { 0.0 };
+            return true;
+        };
+        let (ar, cr) = (a.read(v), c.read(v));
+        let (above, below) = (u > ar.abs(), u < -cr.abs());
+        d[0] = if above || below { self.input.gain } else { 0.0 };
+        d[1] = if above { -(a.gain * unit(ar)) } else { 0.0 };
+        d[2] = if above || !below { 0.0 } else { c.gain * unit(cr) };
+        true
+    }
+    /// As `partials` takes them.
+    fn emit_partials(&self, e: &mut Emitter) -> Option<Vec<Value>> {
+        let at = e.mark();
+        let u = e.read(&self.input);
+        let zero = e.f64(0.0);
+        let Some((a, c)) = &self.bias else {
+            let w = e.num();
+            let m = e.b.ins().fabs(u);
+            let out = e.gt(m, w);
+            e.rewind(at);
+            let g = e.num();
+            return Some(vec![e.select(out, g, zero)]);
+        };
+        let (ar, cr) = (e.read(a), e.read(c));
+        let (up, lo) = (e.b.ins().fabs(ar), e.b.ins().fabs(cr));
+        let above = e.gt(u, up);
+        let neg_lo = e.b.ins().fneg(lo);
+        let below = e.lt(u, neg_lo);
+        e.rewind(at);
+        let (g, ga, gc) = (e.num(), e.num(), e.num());
+        let past = e.b.ins().bor(above, below);
+        let du = e.select(past, g, zero);
+        let sa = e.unit_sign(ar);
+        let da = e.b.ins().fmul(ga, sa);
+        let da = e.b.ins().fneg(da);
+        let da = e.select(above, da, zero);
+        let sc = e.unit_sign(cr);
+        let dc = e.b.ins().fmul(gc, sc);
+        let dc = e.select(below, dc, zero);
+        let dc = e.select(above, zero, dc);
+        Some(vec![du, da, dc])
     }
 }
 

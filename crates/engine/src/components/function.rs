@@ -200,6 +200,28 @@ impl Component for FunctionGenerator {
             }
         }
     }
+    /// As `partials` takes them, for the closed forms whose slope is defined everywhere; the
+    /// roots' (infinite at nought, where `slope` gives none) by differences.
+    fn emit_partials(&self, e: &mut Emitter) -> Option<Vec<Value>> {
+        let at = e.mark();
+        let u = e.read(&self.input);
+        e.rewind(at);
+        let g = e.num();
+        let k = match self.function {
+            Function::Abs => e.unit_sign(u),
+            Function::Sign => e.f64(0.0),
+            Function::XAbsX => {
+                let (two, a) = (e.f64(2.0), e.b.ins().fabs(u));
+                e.b.ins().fmul(two, a)
+            }
+            Function::Square => {
+                let two = e.f64(2.0);
+                e.b.ins().fmul(two, u)
+            }
+            _ => return None,
+        };
+        Some(vec![e.b.ins().fmul(g, k)])
+    }
 }
 
 const NAMES: &[&str] = &["abs", "sign", "sqrt_abs", "signed_sqrt", "x_abs_x", "square", "table", "log", "exp", "tanh"];

@@ -49,6 +49,16 @@ impl Component for Limiter {
         let (lo, hi) = (e.num(), e.num());
         e.clamp(u, lo, hi)
     }
+    /// As `partials` takes them.
+    fn emit_partials(&self, e: &mut Emitter) -> Option<Vec<Value>> {
+        let at = e.mark();
+        let u = e.read(&self.input);
+        let (lo, hi) = (e.num(), e.num());
+        let inside = e.inside(u, lo, hi);
+        e.rewind(at);
+        let (g, zero) = (e.num(), e.f64(0.0));
+        Some(vec![e.select(inside, g, zero)])
+    }
 }
 
 fn build(ctx: &mut Ctx) -> Option<Box<dyn Component>> {

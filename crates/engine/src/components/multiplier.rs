@@ -42,6 +42,16 @@ impl Component for Multiplier {
         let b = e.read(&self.b);
         e.b.ins().fmul(a, b)
     }
+    /// ga·(gb·b) and gb·(ga·a), as `partials` takes them.
+    fn emit_partials(&self, e: &mut Emitter) -> Option<Vec<Value>> {
+        let at = e.mark();
+        let ga = e.num();
+        let b = e.read(&self.b);
+        e.rewind(at);
+        let a = e.read(&self.a);
+        let gb = e.num();
+        Some(vec![e.b.ins().fmul(ga, b), e.b.ins().fmul(gb, a)])
+    }
 }
 
 fn build(ctx: &mut Ctx) -> Option<Box<dyn Component>> {

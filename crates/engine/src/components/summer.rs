@@ -12,7 +12,7 @@ use super::component::{At, Component, Kind, Look, INPUT};
 use crate::build::Ctx;
 use crate::jit::{emitter::Emitter, walk::Walk};
 use crate::signal::{sum, Term};
-use cranelift_codegen::ir::Value;
+use cranelift_codegen::ir::{InstBuilder, Value};
 use patchboard_patch::Location;
 
 pub const SUMMER: Kind = Kind {
@@ -108,6 +108,28 @@ impl Component for Summer {
             }
             None => y,
         }
+    }
+    /// As `partials` takes them (a summer without limits is linear: its are taken once).
+    fn emit_partials(&self, e: &mut Emitter) -> Option<Vec<Value>> {
+        self.limits?;
+        let at = e.mark();
+        let s = e.sum(&self.inputs);
+        let y = if self.feedback.is_some() { e.times(s) } else { s };
+        let (lo, hi) = (e.num(), e.num());
+        let inside = e.inside(y, lo, hi);
+        e.rewind(at);
+        // The laid-out gains are −gᵢ without a feedback pot; gᵢ, then −scale, with one.
+        let gains: Vec<Value> = self.inputs.iter().map(|_| e.num()).collect();
+        let scale = self.feedback.is_some().then(|| e.num());
+        let zero = e.f64(0.0);
+        let d = gains.into_iter().map(|g| {
+            let d = match scale {
+                Some(k) => e.b.ins().fmul(k, g),
+                None => g,
+            };
+            e.select(inside, d, zero)
+        });
+        Some(d.collect())
     }
 }
 

@@ -54,6 +54,19 @@ impl Component for Switch {
         let on = e.gt(c, zero);
         e.select(on, pos, neg)
     }
+    /// As `partials` takes them: the selected input's gain.
+    fn emit_partials(&self, e: &mut Emitter) -> Option<Vec<Value>> {
+        let c = e.read(&self.control);
+        let zero = e.f64(0.0);
+        let on = e.gt(c, zero);
+        let gp = e.num();
+        let mut d = vec![zero, e.select(on, gp, zero)];
+        if self.negative.is_some() {
+            let gn = e.num();
+            d.push(e.select(on, zero, gn));
+        }
+        Some(d)
+    }
     fn value(&self, at: &At) -> f64 {
         let v = at.v;
         if self.control.read(v) > 0.0 {

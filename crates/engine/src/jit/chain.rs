@@ -1,11 +1,13 @@
 //! Native code for a run's chained sensitivities (`linear.rs`), compiled for one run: each
-//! block's partials at a point by a difference of its own inline code (its input moved by
-//! √ε of itself, as the interpreter's differences move it; a paired sine's and cosine's from
-//! each other's output), and the chain run back from the outputs to every signal, four
-//! outputs at a time two to a vector, every adjoint in a register and stored only where it is
-//! read, and then how every direction's changed gains move those outputs (Σ aᵢ·d·v[src] over
-//! the gains it changes). The same derivative as the interpreter's chain, to the differences'
-//! ~1e-8; a block that is not inline is left to the interpreter (the caller).
+//! block's partials at a point, by the block's own code for them where it writes it
+//! (`Component::emit_partials`: the interpreter's closed forms, to the bit), else by a
+//! difference of its inline code (its input moved by √ε of itself, as the interpreter's
+//! differences move it; a paired sine's and cosine's from each other's output); and the chain
+//! run back from the outputs to every signal, four outputs at a time two to a vector, every
+//! adjoint in a register and stored only where it is read, and then how every direction's
+//! changed gains move those outputs (Σ aᵢ·d·v[src] over the gains it changes). The same
+//! derivative as the interpreter's chain, to the differences' ~1e-8 where a block is
+//! differenced; a block that is not inline is left to the interpreter (the caller).
 
 use super::compile::{failed, function, module};
 use super::emitter::Emitter;
@@ -183,6 +185,16 @@ fn partials(
             e.b.ins().store(mf, d, coef, 8 * start as i32);
             continue;
         }
+        // A block that writes its own partials' code, as its interpreted ones are taken.
+        e.rewind(starts[i]);
+        e.pending.iter_mut().for_each(|y| *y = None);
+        if let Some(d) = op.emit_partials(e) {
+            debug_assert_eq!(d.len(), len, "{op:?} gives a partial per input");
+            for (j, d) in d.into_iter().enumerate() {
+                e.b.ins().store(mf, d, coef, 8 * (start + j) as i32);
+            }
+            continue;
+        }
         let y0 = e.at(v, *dst);
         let srcs = &src[start..start + len];
         for (j, &s) in srcs.iter().enumerate() {
@@ -290,5 +302,83 @@ fn gains(e: &mut Emitter, frame: Value, plan: &ChainPlan, a: &[Option<[Value; 2]
             });
             e.b.ins().store(mf, x, dp, 32 * lane as i32 + 16 * h as i32);
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{ChainCall, ChainCode, ChainPlan};
+    use crate::components::At;
+    use crate::{BuildOptions, Machine};
+    use patchboard_patch::Patch;
+
+    /// Every kind that writes its partials' code, beside the interpreter's closed forms.
+    const PATCH: &str = "components:
+  x: {kind: integrator, inputs: [s], ic: 0.3}
+  y: {kind: integrator, inputs: [x], ic: -0.2}
+  ref: {kind: constant, value: 1.0}
+  pa: {kind: pot, input: ref, setting: 0.2}
+  pb: {kind: pot, input: ref, setting: 0.1}
+  ni: {kind: inverter, input: y}
+  m: {kind: multiplier, inputs: [x, ni]}
+  mm: {kind: multiplier, inputs: [x, x]}
+  c: {kind: comparator, input: x}
+  sw: {kind: switch, control: c, positive: m, negative: y}
+  sw1: {kind: switch, control: c, positive: y}
+  lim: {kind: limiter, input: y, limit: 0.5}
+  ls: {kind: summer, inputs: [x, y*10], limits: [-0.4, 0.6]}
+  fb: {kind: summer, inputs: [x*10], feedback: pf, limits: [-0.7, 0.8]}
+  pf: {kind: pot, input: fb, setting: 0.5}
+  dz: {kind: dead_zone, input: x, width: 0.1}
+  dzb: {kind: dead_zone, input: ni, upper: pa, lower: pb}
+  fa: {kind: function, function: abs, input: ni}
+  fs: {kind: function, function: square, input: y}
+  fx: {kind: function, function: x_abs_x, input: x}
+  s: {kind: summer, inputs: [sw, sw1, lim, ls, fb, dz, dzb, fa, fs, fx, mm]}
+";
+
+    /// Native partials are the interpreter's to the bit, on either side of every kink and
+    /// limit, at the kinks themselves, and for negative gains.
+    #[test]
+    fn native_partials_are_the_interpreters_to_the_bit() {
+        let patch = Patch::parse(PATCH, std::path::Path::new("partials.yaml")).unwrap();
+        let m = Machine::build(&patch, &BuildOptions::default()).unwrap();
+        let p = m.program();
+        let at_a_point = |i: &usize| {
+            let op = &p.ops[*i].1;
+            !op.linear() && op.inline() && !op.inputs().is_empty()
+        };
+        let ops: Vec<usize> = (0..p.ops.len()).filter(at_a_point).collect();
+        assert!(ops.len() >= 12, "{} blocks with partials at a point", ops.len());
+        let (mut rows, mut src) = (Vec::new(), Vec::new());
+        for (_, op) in &p.ops {
+            let inputs = op.inputs();
+            rows.push((src.len(), inputs.len()));
+            src.extend(inputs.iter().map(|t| t.src));
+        }
+        let plan = ChainPlan { ops: &ops, back: &[], readers: &[], direct: &[], gains: &[], lanes: 0 };
+        let code = ChainCode::new(p, (&rows, &src), &[plan], &vec![false; p.signals]).unwrap();
+        let (modes, held) = (p.blank_modes(), vec![0.0; p.held_len]);
+        let points = [-1.3, -0.6, -0.2, -0.1, -0.05, 0.0, 0.05, 0.1, 0.2, 0.45, 0.5, 0.9, 1.7];
+        let mut checked = 0;
+        for k in 0..2 * points.len() {
+            // Every signal set from the points in turn, at strides that meet each pair of
+            // them (a pot's too, so that a band's edge is met from both sides and at nought).
+            let stride = 1 + k / points.len();
+            let v: Vec<f64> = (0..p.signals).map(|i| points[(k + stride * i) % points.len()]).collect();
+            let mut coef = vec![f64::NAN; src.len()];
+            code.partials(p, 0, ChainCall { tp: 0.0, pp: 0.0, v: &v, modes: &modes, held: &held, coef: &mut coef });
+            let at = At { tp: 0.0, pp: 0.0, v: &v, sw: &modes.switches, held: &held };
+            for &i in &ops {
+                let (start, len) = rows[i];
+                let mut want = vec![0.0; len];
+                assert!(p.ops[i].1.partials(&at, &mut want), "{:?}", p.ops[i].1);
+                let got = &coef[start..start + len];
+                let same = got.iter().zip(&want).all(|(g, w)| g.to_bits() == w.to_bits());
+                assert!(same, "{:?} at {v:?}: natively {got:?}, interpreted {want:?}", p.ops[i].1);
+                checked += 1;
+            }
+        }
+        assert!(checked >= 24 * points.len());
     }
 }

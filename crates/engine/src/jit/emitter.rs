@@ -109,6 +109,16 @@ impl<'a, 'b> Emitter<'a, 'b> {
         }
     }
 
+    /// Where the next number is read from, to come back to (`rewind`).
+    pub fn mark(&self) -> i32 {
+        self.next
+    }
+
+    /// Reads the numbers again from `at` (a `mark`).
+    pub fn rewind(&mut self, at: i32) {
+        self.next = at;
+    }
+
     /// The next number of the laid-out array, as a value.
     pub fn num(&mut self) -> Value {
         match self.factor() {
@@ -164,6 +174,25 @@ impl<'a, 'b> Emitter<'a, 'b> {
 
     pub fn gt(&mut self, a: Value, b: Value) -> Value {
         self.b.ins().fcmp(FloatCC::GreaterThan, a, b)
+    }
+
+    pub fn lt(&mut self, a: Value, b: Value) -> Value {
+        self.b.ins().fcmp(FloatCC::LessThan, a, b)
+    }
+
+    /// Whether `lo ≤ y ≤ hi`, as Rust's `(lo..=hi).contains(&y)` says (false for a NaN).
+    pub fn inside(&mut self, y: Value, lo: Value, hi: Value) -> Value {
+        let above_lo = self.b.ins().fcmp(FloatCC::GreaterThanOrEqual, y, lo);
+        let below_hi = self.b.ins().fcmp(FloatCC::LessThanOrEqual, y, hi);
+        self.b.ins().band(above_lo, below_hi)
+    }
+
+    /// −1 where `u` < 0, else 1: the slope of |u| on the side `abs` takes.
+    pub fn unit_sign(&mut self, u: Value) -> Value {
+        let zero = self.f64(0.0);
+        let neg = self.lt(u, zero);
+        let (m, p) = (self.f64(-1.0), self.f64(1.0));
+        self.select(neg, m, p)
     }
 
     /// `y.clamp(lo, hi)` as Rust computes it.
