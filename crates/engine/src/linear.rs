@@ -103,10 +103,11 @@ pub(crate) struct Linear {
     /// Σᵢ aᵢₖ · bᵢ over the gains each direction changes, at `gained[k / 4][lane][k % 4]`.
     gained: Vec<Vec<[f64; 4]>>,
     blocks: usize,
-    /// At the last point, the state Jacobian ∂ẋₖ/∂xₗ at `jac[k·n + l]`, and each direction's
+    /// At the last point, the state Jacobian ∂ẋₖ/∂xₗ's entries that are not nought, (k, l,
+    /// ∂ẋₖ/∂xₗ) by k (on a patch most rates read a few states), and each direction's
     /// ∂ẋₖ/∂p at `dp[k·lanes + lane]`: the directions' rates are then one small dense product;
     /// where pens were asked for, each pen's ∂/∂p with its states held (`pen_dp`, likewise).
-    jac: Vec<f64>,
+    jac: Vec<(u32, u32, f64)>,
     dp: Vec<f64>,
     pen_dp: Vec<f64>,
     /// The signals, a block's input moved in turn (its differences).
@@ -155,7 +156,7 @@ impl Linear {
             gained: vec![vec![[0.0; 4]; dirs.len()]; blocks],
             direct,
             blocks,
-            jac: vec![0.0; p.states.len() * p.states.len()],
+            jac: Vec::with_capacity(p.states.len() * p.states.len()),
             dp: vec![0.0; dirs.len() * p.states.len()],
             pen_dp: vec![0.0; dirs.len() * pens_len],
             scratch: vec![0.0; p.signals],
@@ -376,10 +377,14 @@ impl Linear {
     /// changed ops, then cₖ), by rate; where `pens`, each pen's ∂/∂p with its states held.
     fn dense(&mut self, pens: bool) {
         let (n, lanes) = (self.states.len(), self.lanes);
-        for (k, row) in self.jac.chunks_exact_mut(n.max(1)).enumerate().take(n) {
+        self.jac.clear();
+        for k in 0..n {
             let adj = &self.adj[k / 4];
-            for (j, &sig) in row.iter_mut().zip(&self.states) {
-                *j = adj[sig as usize][k % 4];
+            for (l, &sig) in self.states.iter().enumerate() {
+                let a = adj[sig as usize][k % 4];
+                if a != 0.0 {
+                    self.jac.push((k as u32, l as u32, a));
+                }
             }
         }
         let (seeds, b) = (&self.seeds[..], &self.b[..]);
@@ -400,15 +405,11 @@ impl Linear {
         if lanes == 0 {
             return;
         }
-        for (k, (o, dp)) in out.chunks_exact_mut(lanes).zip(self.dp.chunks_exact(lanes)).enumerate().take(n) {
-            // Element by element: a few directions are a few numbers, not a copy's call.
-            o.iter_mut().zip(dp).for_each(|(o, d)| *o = *d);
-            for (&j, x) in self.jac[k * n..k * n + n].iter().zip(s.chunks_exact(lanes)) {
-                if j != 0.0 {
-                    for (o, x) in o.iter_mut().zip(x) {
-                        *o += j * x;
-                    }
-                }
+        out[..n * lanes].copy_from_slice(&self.dp[..n * lanes]);
+        for &(k, l, a) in &self.jac {
+            let (k, l) = (k as usize * lanes, l as usize * lanes);
+            for (o, x) in out[k..k + lanes].iter_mut().zip(&s[l..l + lanes]) {
+                *o += a * x;
             }
         }
     }

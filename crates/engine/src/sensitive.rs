@@ -27,9 +27,9 @@ use patchboard_patch::InputValue;
 
 /// What a run with chained sensitivities costs, in runs of the patch alone: so many, and so
 /// many more a direction. Measured on the Figure 4 patch as native code, 10 s at dt = 0.5 ms
-/// (`benches/sensitivities.rs`; BENCHMARKS.md): 8.5 runs for one direction, 15 for twenty,
-/// 18.4 for its 33 pots.
-pub const CHAIN_COST: [f64; 2] = [8.2, 0.31];
+/// (`examples/jacobian_cost.rs`; BENCHMARKS.md): 7.3–7.5 runs for one direction, 13.3–13.6
+/// for twenty, 17.5–18.0 for its 33 pots.
+pub const CHAIN_COST: [f64; 2] = [7.1, 0.32];
 
 /// A run and its sensitivities, one per name asked for, in that order; `chained`: whether
 /// each stage's derivative was chained through the blocks (`Way::Chained`) or differenced.
