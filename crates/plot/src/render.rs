@@ -80,9 +80,11 @@ fn encode_png(rgb: &[u8], width: u32, height: u32) -> Result<Vec<u8>, PlotError>
     let mut encoder = png::Encoder::new(&mut out, width, height);
     encoder.set_color(png::ColorType::Rgb);
     encoder.set_depth(png::BitDepth::Eight);
-    // Charts are mostly flat paper and thin lines: adaptive filtering and the stronger
-    // compression make them about five times smaller, for a few milliseconds.
-    encoder.set_compression(png::Compression::Best);
+    // Charts are mostly flat paper and thin lines: adaptive filtering and the default
+    // compression make them about five times smaller than raw. The strongest took Figure 4's
+    // chart from 51.2 to 51.0 kB for 15–20 ms more, most of a whole `run` command
+    // (BENCHMARKS.md); the fastest made it 125 kB.
+    encoder.set_compression(png::Compression::Default);
     encoder.set_adaptive_filter(png::AdaptiveFilterType::Adaptive);
     let fail = |e: png::EncodingError| PlotError::Draw(format!("PNG encoding: {e}"));
     let mut writer = encoder.write_header().map_err(fail)?;
