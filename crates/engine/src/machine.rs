@@ -59,8 +59,6 @@ pub(crate) struct Plan {
     pub time_scale_deps: Vec<String>,
     /// Signals a pen records: never folded away.
     pub keep: Vec<bool>,
-    /// Native code for the shapes the program has taken.
-    pub codes: crate::jit::Codes,
 }
 
 /// A block as its builder made it, and the wires its terms number.
@@ -112,17 +110,7 @@ impl Machine {
         for (_, s) in &pens {
             keep[*s as usize] = true;
         }
-        let plan = Plan {
-            patch: patch.clone(),
-            options: *options,
-            index,
-            pens,
-            order,
-            deps,
-            time_scale_deps,
-            keep,
-            codes: crate::jit::Codes::default(),
-        };
+        let plan = Plan { patch: patch.clone(), options: *options, index, pens, order, deps, time_scale_deps, keep };
         let program = lower(&blocks, &plan, patch.time_scale);
         Ok(Machine {
             inputs: patch.inputs.clone(),
@@ -469,7 +457,7 @@ pub(crate) fn lower(blocks: &[Box<dyn Component>], plan: &Plan, time_scale: f64)
     };
     program.native = match plan.options.interpreted() {
         Some(why) => Err(why.into()),
-        None => crate::jit::Native::for_program(&program, &plan.codes, plan.options.background)
+        None => crate::jit::Native::for_program(&program, plan.options.background)
             .map(|n| Arc::new(n) as Arc<dyn crate::program::NativeCode>),
     };
     if let Ok(n) = &program.native {

@@ -13,6 +13,7 @@
 use super::walk::{Unit, Walk};
 use crate::program::Program;
 use std::hash::{Hash, Hasher};
+use std::sync::Arc;
 
 /// The numbers, how many of them an evaluation reads, where the lamps' input ranges start
 /// (between the two: the mode decision's), where each limited integrator's stops are (its
@@ -27,6 +28,8 @@ pub(crate) struct Layout {
     /// Where each op's numbers begin (an op not inline: where the next one's do).
     pub op_at: Vec<usize>,
     pub shape: u64,
+    /// The shape exactly: every byte it was hashed from.
+    pub key: Arc<[u8]>,
 }
 
 pub(crate) fn numbers(p: &Program) -> Layout {
@@ -72,5 +75,6 @@ pub(crate) fn numbers(p: &Program) -> Layout {
     for x in &w.out {
         Unit::of(*x).hash(&mut w.shape);
     }
-    Layout { shape: w.shape.finish(), numbers: w.out, eval_count, range_at, stops, op_at }
+    let key = Arc::from(&w.shape.bytes[..]);
+    Layout { shape: w.shape.finish(), key, numbers: w.out, eval_count, range_at, stops, op_at }
 }

@@ -163,13 +163,27 @@ impl std::fmt::Debug for StepCode {
     }
 }
 
-/// The code compiled for a machine's shapes, shared by every clone of it: a setting that
-/// turns a gain into ±1 (which the code leaves out) changes the shape, and going back and
-/// forth between such settings must not compile again each time. Each shape's code is a slot
-/// that is filled once: at once, or by a thread of its own while the program starts
-/// interpreted (`BuildOptions::background`).
+/// The code compiled for the shapes the process's programs have taken, shared by every machine:
+/// a setting that turns a gain into ±1 (which the code leaves out) changes the shape, and going
+/// back and forth between such settings must not compile again each time; machines built from
+/// patches that compile alike (a diagnosis builds one for every set of effects it tries, and
+/// the pots' hypotheses all compile to the patch's own program) share it. A shape is known by
+/// its hash and then by every byte it was hashed from (`walk::Shape`), the most recently used
+/// last. Each shape's code is a slot that is filled once: at once, or by a thread of its own
+/// while the program starts interpreted (`BuildOptions::background`).
 #[derive(Debug, Default)]
-pub(crate) struct Codes(std::sync::Mutex<Vec<(u64, usize, Slot)>>);
+pub(crate) struct Codes(std::sync::Mutex<Vec<Known>>);
+
+/// A shape whose code is kept: its hash, its bytes, how many numbers it reads, its code.
+type Known = (u64, Arc<[u8]>, usize, Slot);
+
+impl Codes {
+    /// The process's cache.
+    fn shared() -> &'static Codes {
+        static CODES: std::sync::OnceLock<Codes> = std::sync::OnceLock::new();
+        CODES.get_or_init(Codes::default)
+    }
+}
 
 /// One shape's native code: being made (empty), made, or why it could not be; its step, made
 /// first; and a flag raised once each is made, which a program reads before every evaluation
@@ -220,8 +234,8 @@ impl Made {
 /// The most plain steps one call takes: their count comes back in the top bits of an `i32`.
 const MAX_RUN: u64 = 1 << 24;
 
-/// How many shapes a machine keeps code for.
-const SHAPES: usize = 16;
+/// How many shapes the process keeps code for (some 100–300 kB each).
+const SHAPES: usize = 64;
 
 /// A program's native evaluation: the code for its shape and its numbers laid out.
 #[derive(Debug, Clone)]
@@ -231,19 +245,23 @@ pub(crate) struct Native {
 }
 
 impl Native {
-    /// Native code for `p`, reusing `codes`'s when a program of the same shape was compiled (or
-    /// is being compiled); why not when the cache cannot be read. Code that cannot be made (a
+    /// Native code for `p`, reusing the process's when a program of the same shape was compiled
+    /// (or is being compiled: `Codes`); why not when the cache cannot be read. Code that cannot be made (a
     /// host with no code generator) leaves the interpreter running, and the program says why
     /// (`Program::interpreted`). With `background` a new shape is compiled on a thread of its
     /// own and the program runs interpreted until it is made — the same numbers to the bit, so
     /// a run may change over mid-way; else it is compiled here.
-    pub fn for_program(p: &Program, codes: &Codes, background: bool) -> Result<Native, String> {
+    pub fn for_program(p: &Program, background: bool) -> Result<Native, String> {
         let poisoned = |_| "the cache of native code was poisoned by a panic".to_string();
         let l = layout::numbers(p);
-        let mut all = codes.0.lock().map_err(poisoned)?;
-        let known = all.iter().find(|(shape, n, _)| *shape == l.shape && *n == l.numbers.len());
-        if let Some((_, _, slot)) = known {
-            let slot = Arc::clone(slot);
+        let mut all = Codes::shared().0.lock().map_err(poisoned)?;
+        let known = all
+            .iter()
+            .position(|(shape, key, n, _)| *shape == l.shape && *n == l.numbers.len() && key[..] == l.key[..]);
+        if let Some(at) = known {
+            let entry = all.remove(at);
+            let slot = Arc::clone(&entry.3);
+            all.push(entry);
             drop(all);
             if !background {
                 // Made by another build of the same shape, or being made: waited for.
@@ -255,7 +273,7 @@ impl Native {
         if all.len() >= SHAPES {
             all.remove(0);
         }
-        all.push((l.shape, l.numbers.len(), Arc::clone(&slot)));
+        all.push((l.shape, Arc::clone(&l.key), l.numbers.len(), Arc::clone(&slot)));
         // The compile runs without the cache held: other shapes compile meanwhile.
         drop(all);
         let (program, layout, made) = (p.clone(), l.clone(), Arc::clone(&slot));
@@ -443,4 +461,37 @@ extern "C" {
 #[cfg(not(all(target_os = "linux", target_env = "gnu")))]
 pub(crate) unsafe extern "C" fn sincos(_: f64, _: *mut f64, _: *mut f64) {
     unreachable!("no sine and cosine are fused on this host")
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::{BuildOptions, Machine};
+    use patchboard_patch::Patch;
+    use std::sync::Arc;
+
+    fn machine(text: &str) -> Machine {
+        let patch = Patch::parse(text, std::path::Path::new("shape.yaml")).unwrap();
+        Machine::build(&patch, &BuildOptions::default()).unwrap()
+    }
+
+    /// Machines whose programs compile alike share one code, whatever their patches call their
+    /// parts or set their numbers to; another wiring, or a gain of 1 (which the code leaves
+    /// out), is another shape and has code of its own.
+    #[test]
+    fn machines_of_one_shape_share_their_code_and_no_other() {
+        let patch = |pot: &str, setting: f64, reads: &str| {
+            format!(
+                "components:\n  {pot}: {{kind: pot, input: x, setting: {setting}}}\n  x: {{kind: integrator, inputs: [{pot}], ic: 1}}\n  y: {{kind: integrator, inputs: [{reads}], ic: 0.5}}\n  s: {{kind: sin, input: x, full_scale_deg: 90}}\npens: [{{id: y, signal: y}}]\n"
+            )
+        };
+        let code = |m: &Machine| Arc::clone(&m.program.native_ready);
+        let a = machine(&patch("p", 0.5, "x"));
+        let b = machine(&patch("damping", 0.7, "x"));
+        assert!(a.program.is_native() && b.program.is_native());
+        assert!(Arc::ptr_eq(&code(&a), &code(&b)), "the same shape, other names and numbers: one code");
+        for other in [patch("p", 0.5, "s"), patch("p", 1.0, "x")] {
+            let c = machine(&other);
+            assert!(!Arc::ptr_eq(&code(&a), &code(&c)), "{other}");
+        }
+    }
 }

@@ -4,16 +4,35 @@
 
 use crate::signal::Term;
 use std::collections::hash_map::DefaultHasher;
-use std::hash::Hash;
+use std::hash::{Hash, Hasher};
 
 pub struct Walk {
     pub(crate) out: Vec<f64>,
-    pub(crate) shape: DefaultHasher,
+    pub(crate) shape: Shape,
+}
+
+/// What the code depends on besides its numbers, as it is hashed: the hash to look code up by,
+/// and every byte hashed, to tell two shapes apart exactly where their hashes meet (code is
+/// shared by every machine of the process, `jit::Codes`).
+#[derive(Default)]
+pub(crate) struct Shape {
+    hash: DefaultHasher,
+    pub(crate) bytes: Vec<u8>,
+}
+
+impl Hasher for Shape {
+    fn write(&mut self, bytes: &[u8]) {
+        self.hash.write(bytes);
+        self.bytes.extend_from_slice(bytes);
+    }
+    fn finish(&self) -> u64 {
+        self.hash.finish()
+    }
 }
 
 impl Walk {
     pub(crate) fn new() -> Walk {
-        Walk { out: Vec::new(), shape: DefaultHasher::new() }
+        Walk { out: Vec::new(), shape: Shape::default() }
     }
 
     /// A number the code reads.
