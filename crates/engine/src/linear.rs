@@ -105,7 +105,7 @@ pub(crate) struct Linear {
     blocks: usize,
     /// At the last point, the state Jacobian ∂ẋₖ/∂xₗ's entries that are not nought, (k, l,
     /// ∂ẋₖ/∂xₗ) by k (on a patch most rates read a few states), and each direction's
-    /// ∂ẋₖ/∂p at `dp[k·lanes + lane]`: the directions' rates are then one small dense product;
+    /// ∂ẋₖ/∂p at `dp[k·lanes + lane]`: the directions' rates are then one small product;
     /// where pens were asked for, each pen's ∂/∂p with its states held (`pen_dp`, likewise).
     jac: Vec<(u32, u32, f64)>,
     dp: Vec<f64>,

@@ -109,7 +109,7 @@ impl Component for Summer {
             None => y,
         }
     }
-    /// As `partials` takes them (a summer without limits is linear: its are taken once).
+    /// As `partials` takes them (a summer without limits is linear, its partials taken once).
     fn emit_partials(&self, e: &mut Emitter) -> Option<Vec<Value>> {
         self.limits?;
         let at = e.mark();
