@@ -43,6 +43,9 @@ pub(crate) fn numbers(p: &Program) -> Layout {
         op.inline().hash(&mut w.shape);
         if op.inline() {
             op.layout(&mut w);
+        } else {
+            // What a block called back for reads, the code stores for it (`read_back`).
+            op.inputs().iter().for_each(|t| t.src.hash(&mut w.shape));
         }
     }
     for (dst, integ) in &p.states {

@@ -493,5 +493,19 @@ mod tests {
             let c = machine(&other);
             assert!(!Arc::ptr_eq(&code(&a), &code(&c)), "{other}");
         }
+        // A block called back for (tanh) has no inline code, but what it reads is stored for it.
+        let called = |reads: &str| {
+            machine(&format!(
+                "components:
+  x: {{kind: integrator, inputs: [t], ic: 1}}
+  y: {{kind: integrator, inputs: [x], ic: 0.5}}
+  t: {{kind: function, function: tanh, input: {reads}}}
+pens: [{{id: y, signal: y}}]
+"
+            ))
+        };
+        let (tx, ty) = (called("x"), called("y"));
+        assert!(!tx.program.called_back().is_empty(), "tanh is called back for");
+        assert!(!Arc::ptr_eq(&code(&tx), &code(&ty)), "a called-back block reading another signal");
     }
 }
