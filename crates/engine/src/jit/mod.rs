@@ -234,7 +234,7 @@ impl Made {
 /// The most plain steps one call takes: their count comes back in the top bits of an `i32`.
 const MAX_RUN: u64 = 1 << 24;
 
-/// How many shapes the process keeps code for (some 100–300 kB each).
+/// How many shapes the process keeps code for.
 const SHAPES: usize = 64;
 
 /// A program's native evaluation: the code for its shape and its numbers laid out.
