@@ -117,22 +117,23 @@ fn binned(t: &[f64], d: &[f64], span: f64) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
         return (t.to_vec(), d.to_vec(), vec![1.0; t.len()]);
     }
     let (mut tb, mut db, mut w) = (Vec::new(), Vec::new(), Vec::new());
+    let mut close = |(st, sx, count): (f64, f64, f64)| {
+        tb.push(st / count);
+        db.push(sx / count);
+        w.push(count);
+    };
     let (t0, mut k, mut acc) = (t[0], None, (0.0, 0.0, 0.0));
     for (t, x) in t.iter().zip(d) {
         let bin = ((t - t0) / BIN).floor() as i64;
         if k.is_some_and(|k| k != bin) {
-            tb.push(acc.0 / acc.2);
-            db.push(acc.1 / acc.2);
-            w.push(acc.2);
+            close(acc);
             acc = (0.0, 0.0, 0.0);
         }
         k = Some(bin);
         acc = (acc.0 + t, acc.1 + x, acc.2 + 1.0);
     }
     if acc.2 > 0.0 {
-        tb.push(acc.0 / acc.2);
-        db.push(acc.1 / acc.2);
-        w.push(acc.2);
+        close(acc);
     }
     (tb, db, w)
 }

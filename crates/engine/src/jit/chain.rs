@@ -187,7 +187,6 @@ fn partials(
         }
         // A block that writes its own partials' code, as its interpreted ones are taken.
         e.rewind(starts[i]);
-        e.pending.iter_mut().for_each(|y| *y = None);
         if let Some(d) = op.emit_partials(e) {
             debug_assert_eq!(d.len(), len, "{op:?} gives a partial per input");
             for (j, d) in d.into_iter().enumerate() {
@@ -207,7 +206,7 @@ fn partials(
                 let h = e.b.ins().fmul(rel, m);
                 let moved = e.b.ins().fadd(u, h);
                 e.sig[s as usize] = Some(moved);
-                e.next = starts[i];
+                e.rewind(starts[i]);
                 e.pending.iter_mut().for_each(|y| *y = None);
                 let y1 = op.emit(e, i);
                 e.sig[s as usize] = None;
