@@ -352,3 +352,22 @@ fn run_writes_each_pens_sensitivity_and_refuses_what_it_cannot_differentiate() {
         assert!(!std::path::Path::new(&csv).exists());
     }
 }
+
+/// A patch of one's own with no `hypotheses/` beside it is diagnosed with the built-in lags
+/// and its pots alone, and the command says so; a catalogue named and absent stays an error
+/// (`tests/faults.rs`).
+#[test]
+fn a_patch_with_no_catalogue_beside_it_is_diagnosed_with_the_built_ins() {
+    let dir = tempfile::tempdir().unwrap();
+    let patch = dir.path().join("pendulum.yaml");
+    std::fs::copy(root().join("examples/textbook/pendulum-driven.yaml"), &patch).unwrap();
+    let out = dir.path().join("diag");
+    let (p, o) = (patch.to_str().unwrap(), out.to_str().unwrap());
+    let run = patchboard(&["diagnose", "--data", "tests/data/pendulum/none", "--patch", p, "--out", o]);
+    let stdout = ok(run.clone());
+    let stderr = String::from_utf8_lossy(&run.stderr);
+    let beside = dir.path().join("hypotheses");
+    assert!(stderr.contains(&format!("note: no catalogue at {}", beside.display())), "{stderr}");
+    assert!(stdout.contains("verdict: Consistent"), "{stdout}");
+    assert_eq!(report(&out)["verdict"], "consistent");
+}

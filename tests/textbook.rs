@@ -115,6 +115,23 @@ fn a_heated_block_warms_as_its_closed_form_says() {
     }
 }
 
+/// The driven pendulum a newcomer patched from the docs (a 5 N·m step at 0.5 s, from rest; the
+/// sine generator on θ's 120° scale) against θ̈ = −(g/L)·sin θ − c·θ̇ + u/(mL²) integrated
+/// here from the step on (before it nothing moves).
+#[test]
+fn a_driven_pendulum_against_an_independent_integration() {
+    let f = |y: &[f64]| vec![y[1], -9.81 * y[0].sin() - 0.5 * y[1] + 5.0];
+    let r = reference(f, &[0.0, 0.0], 14.5, 1e-4);
+    let at = |k: usize, i: usize| if k < 50 { 0.0 } else { r[k - 50][i] };
+    for method in METHODS {
+        let run = run(&textbook("pendulum-driven.yaml"), 15.0, method);
+        let eth = worst(&run, "theta", |k, _| at(k, 0).to_degrees());
+        let ew = worst(&run, "theta_dot", |k, _| at(k, 1));
+        println!("driven pendulum, {method}: θ {eth:.1e}, θ̇ {ew:.1e} of full scale");
+        assert!(eth < tolerance(method) && ew < tolerance(method), "{method}: {eth:e} {ew:e}");
+    }
+}
+
 #[test]
 fn van_der_pol_against_an_independent_integration() {
     let f = |y: &[f64]| vec![y[1], (1.0 - y[0] * y[0]) * y[1] - y[0]];

@@ -11,6 +11,7 @@ mod format;
 mod found;
 mod jacobian;
 mod oscillator;
+mod pendulum;
 mod pots;
 mod relay;
 mod rig;
@@ -80,9 +81,19 @@ pub fn run_with(set: &RecordingSet, nuisances: Nuisances, patch: &str) -> Diagno
 
 /// The diagnosis of `set` against `base` with the catalogue in `catalogue` and the defaults.
 pub fn run_on(base: &patchboard_patch::Patch, set: &RecordingSet, catalogue: &Path, nuisances: Nuisances) -> Diagnosis {
+    run_on_catalogue(base, set, Catalogue::load(catalogue).unwrap_or_else(|d| panic!("{d}")), nuisances)
+}
+
+/// The same with `catalogue` as given (an empty one: the built-in lags and the pots alone).
+pub fn run_on_catalogue(
+    base: &patchboard_patch::Patch,
+    set: &RecordingSet,
+    catalogue: Catalogue,
+    nuisances: Nuisances,
+) -> Diagnosis {
     let quiet = |_: usize, _: usize, _: &str| {};
     let opts = Options {
-        catalogue: Catalogue::load(catalogue).unwrap_or_else(|d| panic!("{d}")),
+        catalogue,
         pots: PotMode::Settings,
         nuisances,
         threshold: Options::THRESHOLD,

@@ -75,7 +75,7 @@ fn a_heater_weak_over_many_limit_cycles_is_found_by_a_scan_over_a_growing_horizo
 /// Radiation in T⁴ (kelvins), outside the catalogue: the conduction pot pg, 13 % high, stands
 /// in for it. What that leaves the model's own signals predict (0.27 % of full scale, z ≈ 7.6),
 /// the rest a slow residual of 0.63 % judged noise, so the verdict was a plain finding; a
-/// predictable part of three quarters of the white noise (0.30 %) or more now makes it partial.
+/// predictable part of half the white noise (0.20 %) or more now makes it partial.
 #[test]
 fn radiation_outside_the_catalogue_leaves_the_conduction_pot_a_partial_finding() {
     let dir = root().join("examples/textbook/thermostat");

@@ -321,10 +321,17 @@ fn at_bound(causes: &[Finding]) -> Vec<String> {
         .collect()
 }
 
+/// How large a part of the residual the model's signals predict, against the white noise, makes
+/// a fit partial ([`partial`]).
+const PREDICTED: f64 = 0.5;
+
 /// Why the fit is partial, when it is: a right model leaves the noise (in-sample error ≈
 /// noise); a quarter more is structure left over. So is a part of the residual the model's
-/// own signals predict (`colour.rs`), once it is three quarters of the recording's white noise:
-/// the same misfit (√(1 + 0.75²) = 1.25) however slow the rest, which is judged noise.
+/// own signals predict (`colour.rs`), once it is half the recording's white noise (a misfit
+/// √(1 + 0.5²) = 1.12 times the noise), however slow the rest, which is judged noise: found,
+/// that part is model error, not noise that might be slow, and the basis reads only some of
+/// it (on a pendulum with dry friction outside its catalogue, four pots standing in for it,
+/// 86 % of the residual's excess over the white noise, 0.73 of the white noise itself).
 /// The effects named are the causes (those minor are not), or all chosen where none is.
 fn partial(
     x: &Explanation,
@@ -340,7 +347,7 @@ fn partial(
         .iter()
         .filter(|(_, n)| n.predictable > 0.0)
         .max_by(|a, b| (a.1.predictable / a.1.white.max(1e-9)).total_cmp(&(b.1.predictable / b.1.white.max(1e-9))));
-    if let Some((c, n)) = predicted.filter(|(_, n)| !x.chosen.is_empty() && n.predictable >= 0.75 * n.white) {
+    if let Some((c, n)) = predicted.filter(|(_, n)| !x.chosen.is_empty() && n.predictable >= PREDICTED * n.white) {
         return Some(format!(
             "the model's own signals predict {:.2} % of full scale of what the extended patch leaves on {c}, where the recording's white noise is {:.2} %: a structure remains, so the effect is {} only in part, or not exactly in the form the catalogue has",
             100.0 * n.predictable,

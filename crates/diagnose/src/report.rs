@@ -131,9 +131,11 @@ pub fn verdict_text(d: &Diagnosis, patch: &Patch) -> String {
         Verdict::Unexplained => unexplained_text(d),
         v => {
             let names: Vec<String> = d.causes.iter().map(|f| finding_text(f, patch)).collect();
+            // A partial fit says so in its first words, before the findings it qualifies.
+            let kind = if v == Verdict::Ambiguous { "Ambiguous" } else { "Discrepancy" };
             format!(
-                "{}: {}. {} error falls from {} to {} of full scale (gain {:.0} %).",
-                if v == Verdict::Ambiguous { "Ambiguous" } else { "Discrepancy" },
+                "{kind}{}: {}. {} error falls from {} to {} of full scale (gain {:.0} %).",
+                if d.partial.is_some() { ", in part" } else { "" },
                 names.join("; and "),
                 if !d.validation.is_empty() {
                     "Validation"
