@@ -127,11 +127,12 @@ impl Search<'_> {
             let minor = self.opts.minor;
             let told_apart = crate::judge::better_out_of_sample(predicts, r.holdout, minor)
                 || crate::judge::better_out_of_sample(r.holdout, predicts, minor);
-            if !x.chosen.iter().any(|c| c.id == r.hypothesis.id)
+            // A rival that cannot be told from its absence is the patch as it is: no other
+            // explanation (a lag fitted at nought beside a lag the growth chose).
+            let other = !x.chosen.iter().any(|c| c.id == r.hypothesis.id)
                 && !first.same_dials.contains(&r.hypothesis.id)
-                && (by_bic || by_prediction)
-                && !(has_validation && told_apart)
-            {
+                && !r.at_neutral();
+            if other && (by_bic || by_prediction) && !(has_validation && told_apart) {
                 ambiguous_with.push(r.hypothesis.id.clone());
             }
         }

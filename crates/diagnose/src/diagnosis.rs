@@ -142,6 +142,18 @@ pub struct Ranked {
     pub holdout: f64,
 }
 
+impl Ranked {
+    /// Whether the fit cannot be told from the hypothesis's absence: every parameter at its
+    /// neutral value, or with an interval that holds it.
+    pub fn at_neutral(&self) -> bool {
+        let params = self.hypothesis.params.iter().zip(&self.fit.values).zip(&self.fit.intervals);
+        params.into_iter().all(|((p, v), (lo, hi))| {
+            let span = (p.hi - p.lo).abs().max(1e-300);
+            (v - p.neutral).abs() <= 1e-9 * span || (*lo <= p.neutral && p.neutral <= *hi)
+        })
+    }
+}
+
 /// An effect found, with its values from the joint fit and its share of the gain.
 #[derive(Debug, Clone)]
 pub struct Finding {

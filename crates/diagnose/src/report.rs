@@ -35,13 +35,17 @@ pub fn finding_body(f: &Finding, patch: &Patch) -> String {
             .params()
             .map(|(p, v, (lo, hi))| {
                 let id = &p.input;
+                // What its expression gives, said once: beside the setting where they agree.
+                let expression = expression_value(patch, id);
+                let agrees = expression.is_some_and(|e| (e - p.neutral).abs() <= crate::screen::POT_CHECK);
                 let mut s = format!(
-                    "{id} is set at {}; the recordings want {} {}",
+                    "{id} is set at {}{}; the recordings want {} {}",
                     sig(p.neutral),
+                    if agrees { ", as its expression gives" } else { "" },
                     sig(v),
                     interval_text(p, (lo, hi))
                 );
-                if let Some(e) = expression_value(patch, id) {
+                if let Some(e) = expression.filter(|_| !agrees) {
                     let _ = write!(s, "; its expression gives {}", sig(e));
                 }
                 if let Some(alike) = f.alike.get(id) {
