@@ -144,7 +144,8 @@ pub struct Ranked {
 
 impl Ranked {
     /// Whether the fit cannot be told from the hypothesis's absence: every parameter at its
-    /// neutral value, or with an interval that holds it.
+    /// neutral value, or with an interval that holds it (one spanning the range does; one
+    /// not computed, NaN for a hypothesis only scanned, holds nothing).
     pub fn at_neutral(&self) -> bool {
         let params = self.hypothesis.params.iter().zip(&self.fit.values).zip(&self.fit.intervals);
         params.into_iter().all(|((p, v), (lo, hi))| {
