@@ -132,6 +132,30 @@ fn a_driven_pendulum_against_an_independent_integration() {
     }
 }
 
+/// The quarter car a newcomer patched (a 5 cm road ramp from 0.5 s to 0.55 s under a 300 kg
+/// body on a 40 kg wheel) against its equations integrated here, time a state (the road is a
+/// ramp in it). The wheel hops at 74 rad/s, 24 times faster than the other problems here, so
+/// both integrate at a quarter of a millisecond.
+#[test]
+fn a_quarter_car_against_an_independent_integration() {
+    let road = |t: f64| (0.05 * (t - 0.5) / 0.05).clamp(0.0, 0.05);
+    let f = move |y: &[f64]| {
+        let (d, rate) = (y[1] - y[3], y[2] - y[4]);
+        let force = 20_000.0 * d + 1_500.0 * rate;
+        vec![1.0, y[2], -force / 300.0, y[4], (force - 200_000.0 * (y[3] - road(y[0]))) / 40.0]
+    };
+    let r = reference(f, &[0.0; 5], 4.0, 2.5e-5);
+    let m = textbook("quarter-car.yaml");
+    for method in METHODS {
+        let run = m.run(&RunConfig { t_end: 4.0, dt: 2.5e-4, method, ..RunConfig::default() }).unwrap();
+        let zs = worst(&run, "z_s", |k, _| r[k][1]);
+        let zu = worst(&run, "z_u", |k, _| r[k][3]);
+        let travel = worst(&run, "travel", |k, _| r[k][1] - r[k][3]);
+        println!("quarter car, {method}: z_s {zs:.1e}, z_u {zu:.1e}, travel {travel:.1e} of full scale");
+        assert!(zs.max(zu).max(travel) < tolerance(method), "{method}: {zs:e} {zu:e} {travel:e}");
+    }
+}
+
 #[test]
 fn van_der_pol_against_an_independent_integration() {
     let f = |y: &[f64]| vec![y[1], (1.0 - y[0] * y[0]) * y[1] - y[0]];

@@ -22,7 +22,7 @@ components:
   pc:  {kind: pot, input: V,  expression: c/10}
   pg:  {kind: pot, input: nS, expression: g/(L*W)/10}
   V:   {kind: integrator, inputs: [pu*10, pc*10, pg*10]}
-  pv:  {kind: pot, input: V,  expression: W/Theta/10}
+  pv:  {kind: pot, input: V,  expression: W/Theta/10, exact: true, description: "θ integrates θ̇: a scale no one can mis-set"}
   X:   {kind: integrator, inputs: [pv*10]}
   S:   {kind: sin, input: X, full_scale_deg: 120}
   nS:  {kind: inverter, input: S}

@@ -13,6 +13,7 @@ mod jacobian;
 mod oscillator;
 mod pendulum;
 mod pots;
+mod quarter_car;
 mod relay;
 mod rig;
 mod rlc;

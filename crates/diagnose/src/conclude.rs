@@ -350,7 +350,7 @@ fn partial(
         .max_by(|a, b| (a.1.predictable / a.1.white.max(1e-9)).total_cmp(&(b.1.predictable / b.1.white.max(1e-9))));
     if let Some((c, n)) = predicted.filter(|(_, n)| !x.chosen.is_empty() && n.predictable >= PREDICTED * n.white) {
         return Some(format!(
-            "the model's own signals predict {:.2} % of full scale of what the extended patch leaves on {c}, where the recording's white noise is {:.2} %: a structure remains, so the effect is {} only in part, or not exactly in the form the catalogue has",
+            "the model's own signals predict {:.2} % of full scale of what the extended patch leaves on {c}, where the recording's white noise is {:.2} %: a structure remains, so the effect is {} only in part, or not exactly in the form the catalogue has, and its intervals, which assume that form, are too narrow",
             100.0 * n.predictable,
             100.0 * n.white,
             names()
@@ -361,7 +361,7 @@ fn partial(
         mean(&noise.iter().filter(|(c, _)| x.fit.nrmse.contains_key(*c)).map(|(c, v)| (c.clone(), *v)).collect());
     (!x.chosen.is_empty() && left > 1.25 * floor).then(|| {
             format!(
-                "the extended patch still leaves {:.2} % of full scale where the noise is about {:.2} %: the effect is {} only in part, or not exactly in the form the catalogue has",
+                "the extended patch still leaves {:.2} % of full scale where the noise is about {:.2} %: the effect is {} only in part, or not exactly in the form the catalogue has, and its intervals, which assume that form, are too narrow",
                 100.0 * left,
                 100.0 * floor,
                 names()

@@ -263,6 +263,14 @@ pub struct Diagnosis {
 }
 
 impl Diagnosis {
+    /// Whether every cause is the recording's (a lag on its channels), none the patch's: the
+    /// patch itself explains the recordings once they are read through those.
+    pub fn measurement_only(&self) -> bool {
+        self.verdict == Verdict::Discrepancy
+            && self.causes.iter().all(|f| f.hypothesis.is_measurement())
+            && !self.causes.is_empty()
+    }
+
     /// Causes, then minor effects, as the extended patch has them.
     pub fn effects(&self) -> impl Iterator<Item = &Finding> {
         self.causes.iter().chain(&self.minor)

@@ -11,8 +11,11 @@
 //!   gives it the same number (constants a patch declares as run inputs, `k: {default: 50}`),
 //!   it is a dial like any other, at that number.
 //!
+//! - A pot the patch marks `exact: true` (a units conversion, a kinematic scale such as the
+//!   integration of a rate into its angle) is a number no one can mis-set.
+//!
 //! ```text
-//! free = pots − {expression reads a calibrated constant} − {number differs between the runs}
+//! free = pots − {exact} − {expression reads a calibrated constant} − {number differs between the runs}
 //! ```
 
 use crate::model::Model;
@@ -53,7 +56,10 @@ pub fn dials(model: &Model, runs: &[Measured]) -> Dials {
         let numbers: Vec<f64> = per_run.iter().map(|s| s[i].1).collect();
         let (lo, hi) = numbers.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), x| (l.min(*x), h.max(*x)));
         let fitted = read(&|n| calibrated.contains(&n));
-        let why = if !fitted.is_empty() {
+        let exact = patch.component(&id).and_then(|c| c.field("exact")).and_then(|e| e.as_bool()) == Some(true);
+        let why = if exact {
+            "marked `exact: true` in the patch: a number no one can mis-set".to_string()
+        } else if !fitted.is_empty() {
             format!(
                 "computed from constants the calibration fits ({}): freed, a dial would recalibrate, not find a cause",
                 fitted.join(", ")
@@ -88,7 +94,11 @@ mod tests {
 
     /// The pots sorted with the pots run at `pots` over two runs at these speeds `v`.
     fn sorted(pots: PotMode, v: [f64; 2]) -> Dials {
-        let patch = Patch::parse(PATCH, Path::new("dials.yaml")).expect("the patch parses");
+        sorted_in(PATCH, pots, v)
+    }
+
+    fn sorted_in(patch: &str, pots: PotMode, v: [f64; 2]) -> Dials {
+        let patch = Patch::parse(patch, Path::new("dials.yaml")).expect("the patch parses");
         let runs = format!(
             "channels: [x]\nruns:\n  - {{name: one, duration: 1, inputs: {{v: {}}}}}\n  - {{name: two, duration: 1, inputs: {{v: {}}}}}\n",
             v[0], v[1]
@@ -119,5 +129,14 @@ mod tests {
         assert!(d.left_out.is_empty(), "{:?}", d.left_out);
         let b = d.free.iter().find(|(id, _)| id == "b").expect("b is free");
         assert!((b.1 - 0.36).abs() < 1e-12, "b at the runs' 0.36, not the default's 1: {}", b.1);
+    }
+
+    #[test]
+    fn a_pot_the_patch_marks_exact_is_no_dial() {
+        let patch = PATCH.replace("expression: 0.5}", "expression: 0.5, exact: true}");
+        let d = sorted_in(&patch, PotMode::Settings, [0.6, 0.6]);
+        assert_eq!(d.free, vec![("b".to_string(), 0.36), ("c".to_string(), 0.2)]);
+        let (why, ids) = d.left_out.iter().next().expect("a is left out");
+        assert_eq!((ids.as_slice(), why.contains("`exact: true`")), (&["a".to_string()][..], true), "{why}");
     }
 }

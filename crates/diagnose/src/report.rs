@@ -135,8 +135,14 @@ pub fn verdict_text(d: &Diagnosis, patch: &Patch) -> String {
         Verdict::Unexplained => unexplained_text(d),
         v => {
             let names: Vec<String> = d.causes.iter().map(|f| finding_text(f, patch)).collect();
-            // A partial fit says so in its first words, before the findings it qualifies.
-            let kind = if v == Verdict::Ambiguous { "Ambiguous" } else { "Discrepancy" };
+            // A partial fit says so in its first words, before the findings it qualifies; so
+            // does a discrepancy that is the recording's alone (a slow transducer), the patch
+            // itself right.
+            let kind = match v {
+                Verdict::Ambiguous => "Ambiguous",
+                _ if d.measurement_only() => "Discrepancy in the measurement, not the patch",
+                _ => "Discrepancy",
+            };
             format!(
                 "{kind}{}: {}. {} error falls from {} to {} of full scale (gain {:.0} %).",
                 if d.partial.is_some() { ", in part" } else { "" },
@@ -333,6 +339,7 @@ pub fn json(d: &Diagnosis, symptoms: &[ChannelSymptoms], sentences: &[String], p
     });
     json!({
         "verdict": d.verdict.as_str(),
+        "measurement_only": d.measurement_only(),
         "summary": verdict_text(d, patch),
         "causes": d.causes.iter().map(finding_json).collect::<Vec<_>>(),
         "minor": d.minor.iter().map(finding_json).collect::<Vec<_>>(),

@@ -13,6 +13,7 @@
 //! ```yaml
 //! pot1: {kind: pot, input: cmd, setting: 0.9546, expression: K1*theta_max/(100*K2*x_max)}
 //! pot10: {scale: (K6 + A^2/K12)/(K6*hc_scale + A^2/K12)}   # in a mod: the oil softer by hc_scale
+//! pv: {kind: pot, input: V, expression: W/Theta/10, exact: true}  # never a suspect dial
 //! ```
 
 use super::component::{shorten, At, Component, Kind, Look, INPUT};
@@ -87,7 +88,16 @@ fn look(c: &patchboard_patch::Component) -> Look {
 }
 
 fn build(ctx: &mut Ctx) -> Option<Box<dyn Component>> {
-    ctx.keys(&["input", "setting", "expression", "scale", "published", "note", "description"]);
+    ctx.keys(&["input", "setting", "expression", "scale", "exact", "published", "note", "description"]);
+    // `exact: true`: a number no one can mis-set (a units conversion, a kinematic scale), which
+    // a diagnosis never frees as a dial; the run takes no notice of it.
+    if let Some(n) = ctx.field("exact").filter(|n| n.as_bool().is_none()).cloned() {
+        ctx.error(
+            Some(&n),
+            format!("`exact` must be true or false, found {}", n.describe()),
+            Some("write `exact: true`, or leave it out".into()),
+        );
+    }
     let inputs = ctx.inputs(1);
     let setting_node = ctx.field("setting").cloned();
     let expr_node = ctx.field("expression").cloned();
