@@ -235,6 +235,15 @@ def test_synth_writes_the_set_the_cli_writes(cli, tmp_path):
     assert got["turn5"].attrs["units"]["psi"] == "deg"
 
 
+def test_a_discrepancy_in_the_measurement_alone_is_said_so():
+    # The quarter car's rig with nothing hidden but its accelerometer's 10 ms lag; no catalogue
+    # beside the patch, so the built-in lags and the pots are the hypotheses.
+    d = patchboard.diagnose(data=ROOT / "tests" / "data" / "quarter-car" / "none")
+    assert d.verdict == "discrepancy" and d.causes == ["lag_a_s"], d.summary
+    assert d.measurement_only and d.partial is None, d.summary
+    assert d.summary.startswith("Discrepancy in the measurement, not the patch"), d.summary
+
+
 def test_kinds_lists_the_engine_registry():
     names = [k for k, _ in patchboard.kinds()]
     assert "integrator" in names and "pot" in names

@@ -247,7 +247,8 @@ class Diagnosis:
     """A diagnosis of a recording set, as ``patchboard diagnose`` reports it.
 
     ``verdict`` (``"discrepancy"``, ``"ambiguous"``, ``"consistent"`` or ``"not explained"``),
-    ``summary`` (the verdict paragraph the CLI prints), ``report`` (``report.json`` as a dict:
+    ``summary`` (the verdict paragraph the CLI prints), ``partial`` and ``measurement_only`` (what
+    qualifies it), ``report`` (``report.json`` as a dict:
     ``causes``, ``minor``, ``ranking``, ``noise``, ``nuisances``…), ``causes`` (the ids of the
     effects found), ``symptoms`` (of the patch as it is) and ``symptoms_left`` (of what the
     extended patch leaves), ``markdown`` (``report.md``), ``extended`` (``extended.yaml``, the
@@ -270,6 +271,17 @@ class Diagnosis:
         self.patch = Path(native.patch())
         self.extended, self.extended_settings = native.extended(_path(out) if out is not None else os.curdir)
         self._predictions: Optional[Dict[str, Any]] = None
+
+    @property
+    def partial(self) -> Optional[str]:
+        """Why the extended patch explains the recordings only in part (a structure remains), or
+        ``None``: the verdict's findings then stand in for a cause it may lack."""
+        return self.report.get("partial")
+
+    @property
+    def measurement_only(self) -> bool:
+        """Whether every cause is the recording's (a lag on its channels), the patch itself right."""
+        return bool(self.report.get("measurement_only"))
 
     @property
     def causes(self) -> List[str]:
@@ -351,7 +363,8 @@ def diagnose(
 
     ``data`` is the set's directory (``recordings.yaml`` and one CSV per run); ``patch``
     defaults to the one its manifest names (``patchboard.diagnose(data="recordings")`` works),
-    and ``catalogue`` to ``hypotheses/`` beside the patch. ``offsets`` (``"auto"``,
+    and ``catalogue`` to ``hypotheses/`` beside the patch (where there is none, the built-in
+    lags and the patch's pots are the hypotheses). ``offsets`` (``"auto"``,
     ``"common"``, ``"per-run"``, ``"none"``), ``drift`` (``"auto"``, ``"on"``, ``"off"``),
     ``pots_fitted`` and ``validate`` (run names the fit never sees) are the CLI's options.
     ``progress(done, total, what)`` is called as the work goes on. With ``out`` the report's
