@@ -124,6 +124,21 @@ fn same_dials_text(f: &Finding) -> String {
 
 /// The verdict in one paragraph.
 pub fn verdict_text(d: &Diagnosis, patch: &Patch) -> String {
+    verdict_sentences(d, patch).join(" ")
+}
+
+/// The verdict's sentences: what was found, then each thing said of it (the held-out gain,
+/// what is minor, a tie, the dials to read, a partial fit, …), as the command line prints them
+/// one to a line.
+pub fn verdict_sentences(d: &Diagnosis, patch: &Patch) -> Vec<String> {
+    verdict_parts(d, patch).split(SENTENCE).map(str::to_string).collect()
+}
+
+/// Where [`verdict_parts`] starts a sentence.
+const SENTENCE: char = '\u{1f}';
+
+/// The verdict's text, each sentence after the first begun with [`SENTENCE`].
+fn verdict_parts(d: &Diagnosis, patch: &Patch) -> String {
     let mut s = match d.verdict {
         Verdict::Consistent => format!(
             "Consistent: no effect of the catalogue matters (none improves BIC by {} or more and buys {} σ of the noise in held-out error); the patch explains the recordings to {} of full scale, at the noise of about {}.",
@@ -144,7 +159,7 @@ pub fn verdict_text(d: &Diagnosis, patch: &Patch) -> String {
                 _ => "Discrepancy",
             };
             format!(
-                "{kind}{}: {}. {} error falls from {} to {} of full scale (gain {:.0} %).",
+                "{kind}{}: {}.\u{1f}{} error falls from {} to {} of full scale (gain {:.0} %).",
                 if d.partial.is_some() { ", in part" } else { "" },
                 names.join("; and "),
                 if !d.validation.is_empty() {
@@ -164,13 +179,13 @@ pub fn verdict_text(d: &Diagnosis, patch: &Patch) -> String {
         let m: Vec<String> = d.minor.iter().map(|f| finding_text(f, patch)).collect();
         let _ = write!(
             s,
-            " Minor (a small recalibration, buying under {} σ of the noise in held-out error): {}.",
+            "\u{1f}Minor (a small recalibration, buying under {} σ of the noise in held-out error): {}.",
             d.minor_share,
             m.join("; ")
         );
     }
     if let (Some(first), false) = (d.causes.first(), d.ambiguous_with.is_empty()) {
-        let _ = write!(s, " The data fit {} as well as {}", d.ambiguous_with.join(", "), first.hypothesis.id);
+        let _ = write!(s, "\u{1f}The data fit {} as well as {}", d.ambiguous_with.join(", "), first.hypothesis.id);
         match &d.experiment {
             // A separation under the noise separates nothing: the explanations predict alike
             // whatever was tried (two forms of one change, say).
@@ -193,30 +208,30 @@ pub fn verdict_text(d: &Diagnosis, patch: &Patch) -> String {
     }
     let pots = d.suspect_pots();
     if !pots.is_empty() {
-        let _ = write!(s, " Dials to read on the machine: {}.", pots.join(", "));
+        let _ = write!(s, "\u{1f}Dials to read on the machine: {}.", pots.join(", "));
         for (id, dial, e) in d.disagreeing.iter().filter(|(id, _, _)| pots.contains(id)) {
             let _ = write!(
                 s,
-                " {id}'s dial ({}) disagrees with its own expression ({}) and could explain the misfit alone: the first suspect among the pots that act alike.",
+                "\u{1f}{id}'s dial ({}) disagrees with its own expression ({}) and could explain the misfit alone: the first suspect among the pots that act alike.",
                 sig(*dial),
                 sig(*e)
             );
         }
     }
     if let (Some(p), false) = (&d.partial, d.verdict == Verdict::Unexplained) {
-        let _ = write!(s, " The fit is partial: {p}.");
+        let _ = write!(s, "\u{1f}The fit is partial: {p}.");
     }
     if !d.implausible.is_empty() {
         let _ = write!(
             s,
-            " The rig's reading carries {}: more than a rig plausibly carries, which may be absorbing physics.",
+            "\u{1f}The rig's reading carries {}: more than a rig plausibly carries, which may be absorbing physics.",
             d.implausible.join("; ")
         );
     }
     for b in d.at_bound.iter().filter(|_| d.verdict != Verdict::Unexplained) {
         let _ = write!(
             s,
-            " {b}: where that end is no physical limit, a wider range may fit better; where it is one, this form of the effect is what limits the fit."
+            "\u{1f}{b}: where that end is no physical limit, a wider range may fit better; where it is one, this form of the effect is what limits the fit."
         );
     }
     let coloured: Vec<&str> =
@@ -224,7 +239,7 @@ pub fn verdict_text(d: &Diagnosis, patch: &Patch) -> String {
     if !coloured.is_empty() {
         let _ = write!(
             s,
-            " The noise on {} is coloured: it is judged as the part of the residual the model's own signals do not predict, not as the white noise of the recording.",
+            "\u{1f}The noise on {} is coloured: it is judged as the part of the residual the model's own signals do not predict, not as the white noise of the recording.",
             coloured.join(", ")
         );
     }

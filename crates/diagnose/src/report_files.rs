@@ -87,6 +87,11 @@ pub fn summary(d: &Diagnosis, reported: &Reported, patch: &Patch) -> String {
     for (h, why) in &d.refused {
         s.push_str(&format!("  (the patch refused {h} {why}; its fit kept to the rest of its range)\n"));
     }
-    s.push_str(&format!("verdict: {}\n", report::verdict_text(d, patch)));
+    // The verdict's first sentence on its line, each further one on a line of its own.
+    let sentences = report::verdict_sentences(d, patch);
+    s.push_str(&format!("verdict: {}\n", sentences[0]));
+    for more in &sentences[1..] {
+        s.push_str(&format!("  {more}\n"));
+    }
     s
 }
