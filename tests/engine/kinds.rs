@@ -121,6 +121,19 @@ fn delay_of_a_cosine() {
     assert!(too_long.to_string().contains("longer than the delay of `out`"), "{too_long}");
 }
 
+/// An amplifier's lamp lights beyond full scale by more than rounding (a signal held at 1 and
+/// read through a delay's polynomial came back as 1 + 2.5·10⁻¹³ in a newcomer's heated tank,
+/// and lit it): a summer's output at 1 + 10⁻¹² lights none, at 1 + 10⁻⁶ it lights.
+#[test]
+fn a_lamp_lights_beyond_full_scale_by_more_than_rounding() {
+    for (gain, lit) in [("1.000000000001", false), ("1.000001", true)] {
+        let yaml = format!("components:\n  r: {{kind: constant, value: 1}}\n  s: {{kind: summer, inputs: [r*{gain}]}}\n  x: {{kind: integrator, inputs: [s]}}\npens:\n  - {{id: x, signal: x}}\n");
+        let run = machine(&yaml).run(&RunConfig { t_end: 0.1, ..RunConfig::default() }).unwrap();
+        let names: Vec<&str> = run.overloads.iter().map(|o| o.component.as_str()).collect();
+        assert_eq!(names.contains(&"s"), lit, "gain {gain}: {names:?}");
+    }
+}
+
 #[test]
 fn delay_in_a_loop_is_not_algebraic() {
     // ẋ = −x(t − ½), x = 1 before 0: x = 1 − t on [0, ½], then ½ − (t − ½) + (t − ½)²/2.

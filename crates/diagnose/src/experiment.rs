@@ -51,6 +51,15 @@ struct Candidate {
 fn candidates(runs: &[Measured], model: &Model) -> Vec<Candidate> {
     let mut out = Vec::new();
     let m = model.machine();
+    // The model's own numbers (its hypotheses' parameters, the calibration's constants) are
+    // what the experiment is to tell apart, not conditions a rig can set: the other model
+    // would not even have them.
+    let own: Vec<&str> = model
+        .hypotheses
+        .iter()
+        .flat_map(|h| h.params.iter().map(|p| p.input.as_str()))
+        .chain(model.calibration().params.iter().map(|c| c.param.input.as_str()))
+        .collect();
     for (i, r) in runs.iter().enumerate() {
         let given = r.inputs();
         let value_of = |name: &str| {
@@ -60,7 +69,7 @@ fn candidates(runs: &[Measured], model: &Model) -> Vec<Candidate> {
                 .map(|(_, v)| v.clone())
                 .or_else(|| m.input(name).map(|i| i.value.clone()))
         };
-        for input in m.inputs() {
+        for input in m.inputs().iter().filter(|i| !own.contains(&i.name.as_str())) {
             let name = &input.name;
             let with = |v: InputValue| {
                 let mut inputs: Vec<(String, InputValue)> = given.iter().filter(|(n, _)| n != name).cloned().collect();
@@ -182,4 +191,31 @@ pub fn separate(
         separation_sigma: sep,
         predictions,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::ModelOptions;
+    use crate::{synth, Catalogue, Manifest, SynthOptions};
+    use patchboard_patch::Patch;
+    use std::path::Path;
+
+    /// An experiment changes a condition a rig can set (the force's size, the duration), never
+    /// a number of the explanation it is to test: the rival model has no `f_c` to set (a tie
+    /// between a heater's power and a group of pots once asked the pots' model for the
+    /// heater's `hp_scale`, and counted the refusal against the pots).
+    #[test]
+    fn an_experiment_changes_no_number_of_the_explanations() {
+        let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/textbook");
+        let patch = Patch::load(&root.join("spring-mass-damper-si.yaml")).expect("the patch loads");
+        let catalogue = Catalogue::load(&root.join("spring/hypotheses")).expect("the catalogue loads");
+        let coulomb: Vec<_> = catalogue.hypotheses.iter().filter(|h| h.id == "coulomb").cloned().collect();
+        let model = Model::new(&patch, &coulomb, &ModelOptions::default()).expect("it builds");
+        let manifest = Manifest::load(&root.join("spring/runs.yaml")).expect("the runs load");
+        let set = synth(&patch, &manifest, &SynthOptions::default()).expect("recorded");
+        let changes: Vec<String> = candidates(&set.runs, &model).into_iter().map(|c| c.change).collect();
+        assert!(changes.iter().any(|c| c.starts_with("F scaled by")), "{changes:?}");
+        assert!(!changes.iter().any(|c| c.contains("f_c")), "{changes:?}");
+    }
 }

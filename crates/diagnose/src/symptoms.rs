@@ -228,10 +228,12 @@ pub fn describe(symptoms: &[ChannelSymptoms], noise: &BTreeMap<String, f64>, sca
                 line.push_str(&format!(", most {phase} ({:.2} %)", 100.0 * v));
             }
         }
-        line.push_str(if s.autocorrelation_outside > 0.25 {
-            "; the residual is far from white: a structure the model lacks"
-        } else {
-            "; the residual is close to white noise"
+        // A residual correlated from sample to sample is a structure the model lacks only when
+        // it stands above the noise: at the noise it may be slow noise (a drift, quantisation).
+        line.push_str(match (s.autocorrelation_outside > 0.25, s.nrmse > 1.25 * floor) {
+            (true, true) => "; the residual is far from white: a structure the model lacks",
+            (true, false) => "; the residual is correlated from sample to sample but within the noise: slow noise, or a small structure",
+            (false, _) => "; the residual is close to white noise",
         });
         if s.command_correlation.abs() > 0.3 {
             line.push_str(&format!(", and follows the command (correlation {:.2})", s.command_correlation));

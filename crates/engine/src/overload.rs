@@ -2,6 +2,11 @@
 
 use std::fmt;
 
+/// Where an amplifier's lamp lights: beyond ±1 by more than rounding. A signal held at full
+/// scale and read through a delay's interpolating polynomial comes back as 1 + 2.5·10⁻¹³;
+/// that is no overload, and no scaling mends it.
+pub const LAMP: f64 = 1.0 + 1e-9;
+
 /// An amplifier that went beyond full scale, or a function generator driven outside its
 /// input range: when first, and how far.
 #[derive(Debug, Clone, PartialEq)]
@@ -127,11 +132,11 @@ impl Lamps {
         let mut chunks = self.signals.chunks_exact(4);
         for c in &mut chunks {
             for j in 0..4 {
-                ok[j] &= read(c[j]).abs() <= 1.0;
+                ok[j] &= read(c[j]).abs() <= LAMP;
             }
         }
         for &s in chunks.remainder() {
-            ok[0] &= read(s).abs() <= 1.0;
+            ok[0] &= read(s).abs() <= LAMP;
         }
         let within = ok.iter().all(|&b| b);
         if within {
@@ -141,7 +146,7 @@ impl Lamps {
         for (s, first, peak, peak_at) in &mut self.lit {
             let a = v[*s as usize].abs();
             // A NaN output is an overload too: the amplifier has left every range.
-            if a > 1.0 || a.is_nan() {
+            if a > LAMP || a.is_nan() {
                 any = true;
                 if first.is_nan() {
                     *first = t;

@@ -95,7 +95,7 @@ fn series(peak: f64) -> (f64, f64) {
 fn verdict(peak: f64) -> Verdict {
     if peak.is_nan() || peak > 1e6 {
         Verdict::Diverged
-    } else if peak > 1.0 {
+    } else if peak > crate::overload::LAMP {
         Verdict::Overloads { factor: series(peak).1 }
     } else if peak == 0.0 {
         Verdict::Idle

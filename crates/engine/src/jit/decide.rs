@@ -56,10 +56,10 @@ impl Emitter<'_, '_> {
         differs
     }
 
-    /// 1 when every amplifier's signal is within ±1 (`|v| ≤ 1`, which a NaN fails) and every
-    /// watched input within its range (`lo ≤ u ≤ hi`, as `Lamps::check_ranges`), else 0.
+    /// 1 when every amplifier's signal is within its lamp (`|v| ≤ LAMP`, which a NaN fails) and
+    /// every watched input within its range (`lo ≤ u ≤ hi`, as `Lamps::check_ranges`), else 0.
     pub fn within(&mut self, p: &Program) -> Value {
-        let one = self.b.ins().f64const(1.0);
+        let one = self.b.ins().f64const(crate::overload::LAMP);
         let mut level: Vec<Value> = Vec::with_capacity(p.amplifiers.len() + p.ranges.len());
         for &s in &p.amplifiers {
             let y = self.signal(s);
