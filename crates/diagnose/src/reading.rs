@@ -45,9 +45,6 @@ pub fn instants(recorded: &[f64], lagged: bool) -> (Arc<[f64]>, Option<Vec<usize
     (t.into(), Some(at))
 }
 
-/// A knot: its time and, per channel, the values just before and just after.
-pub type Sides = (f64, BTreeMap<String, (f64, f64)>);
-
 /// One run as simulated: each pen's physical values at the instants read, and both sides of
 /// each discontinuity when the reading is lagged.
 #[derive(Debug, Clone, PartialEq)]
@@ -56,8 +53,11 @@ pub struct Simulated {
     /// Where each recorded instant stands in `t` (`None`: `t` is the recorded instants).
     pub at: Option<Vec<usize>>,
     pub channels: BTreeMap<String, Vec<f64>>,
-    /// (time, per channel the values just before and just after).
-    pub knots: Vec<Sides>,
+    /// The knots' times, and per channel each knot's values just before and just after: flat,
+    /// as a held column makes a knot of every sample (a map per knot took eight times what the
+    /// cache counted, 0.8 GB of a diagnosis bounded at 240 MB).
+    pub knots: Vec<f64>,
+    pub sides: BTreeMap<String, Vec<(f64, f64)>>,
     /// Whether an amplifier overloaded.
     pub overloaded: bool,
 }
@@ -66,25 +66,22 @@ impl Simulated {
     /// From a run's recording at `t`.
     pub fn new(rec: &Recording, t: Arc<[f64]>, at: Option<Vec<usize>>, overloaded: bool) -> Simulated {
         let channels = rec.pens.iter().enumerate().map(|(i, p)| (p.id.clone(), rec.physical(i))).collect();
-        let knots = rec
-            .knots
+        let knots = rec.knots.iter().map(|k| k.t).collect();
+        let sides = rec
+            .pens
             .iter()
-            .map(|k| {
-                let sides = rec
-                    .pens
-                    .iter()
-                    .enumerate()
-                    .map(|(i, p)| (p.id.clone(), (p.physical(k.before[i]), p.physical(k.after[i]))))
-                    .collect();
-                (k.t, sides)
+            .enumerate()
+            .map(|(i, p)| {
+                let both = rec.knots.iter().map(|k| (p.physical(k.before[i]), p.physical(k.after[i]))).collect();
+                (p.id.clone(), both)
             })
             .collect();
-        Simulated { t, at, channels, knots, overloaded }
+        Simulated { t, at, channels, knots, sides, overloaded }
     }
 
     /// How many numbers it holds (for the cache's bound).
     pub fn size(&self) -> usize {
-        self.t.len() * (1 + self.channels.len()) + self.knots.len() * 2 * self.channels.len()
+        self.t.len() * (1 + self.channels.len()) + self.knots.len() * (1 + 2 * self.sides.len())
     }
 
     /// A channel at the recorded instants, through the lags (τ, s) that act on it.
@@ -100,13 +97,12 @@ impl Simulated {
         let mut t = Vec::with_capacity(y.len() + 2 * self.knots.len());
         let mut v = Vec::with_capacity(t.capacity());
         let mut place = vec![0usize; y.len()];
-        let mut knots = self.knots.iter().peekable();
+        let sides = self.sides.get(channel).map_or(&[][..], Vec::as_slice);
+        let mut knots = self.knots.iter().zip(sides).peekable();
         for (k, (&tk, &yk)) in self.t.iter().zip(y).enumerate() {
-            while let Some((kt, sides)) = knots.next_if(|(kt, _)| *kt <= tk) {
-                if let Some(&(b, a)) = sides.get(channel) {
-                    t.extend([*kt, *kt]);
-                    v.extend([b, a]);
-                }
+            while let Some((&kt, &(b, a))) = knots.next_if(|(kt, _)| **kt <= tk) {
+                t.extend([kt, kt]);
+                v.extend([b, a]);
             }
             place[k] = t.len();
             t.push(tk);
