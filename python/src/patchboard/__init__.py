@@ -247,8 +247,8 @@ class Diagnosis:
     """A diagnosis of a recording set, as ``patchboard diagnose`` reports it.
 
     ``verdict`` (``"discrepancy"``, ``"ambiguous"``, ``"consistent"`` or ``"not explained"``),
-    ``summary`` (the verdict paragraph the CLI prints), ``partial`` and ``measurement_only`` (what
-    qualifies it), ``report`` (``report.json`` as a dict:
+    ``summary`` (the verdict paragraph, which the CLI prints a sentence to a line), ``partial`` and
+    ``measurement_only`` (what qualifies it), ``report`` (``report.json`` as a dict:
     ``causes``, ``minor``, ``ranking``, ``noise``, ``nuisances``…), ``causes`` (the ids of the
     effects found), ``symptoms`` (of the patch as it is) and ``symptoms_left`` (of what the
     extended patch leaves), ``markdown`` (``report.md``), ``extended`` (``extended.yaml``, the
