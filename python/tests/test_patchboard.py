@@ -146,7 +146,15 @@ def test_diagnose_names_the_rate_limit_in_the_course_keeping_recordings(course, 
 
 def test_diagnose_writes_the_report_the_cli_writes(course, cli, tmp_path):
     printed = cli("diagnose", "--data", COURSE / "recordings", "--out", tmp_path / "cli")
-    assert f"verdict: {course.summary}" in printed.stdout
+    # The CLI prints the verdict a sentence to a line, the first after "verdict: ".
+    lines = printed.stdout.splitlines()
+    start = next(i for i, line in enumerate(lines) if line.startswith("verdict: "))
+    sentences = [lines[start][len("verdict: ") :]]
+    for line in lines[start + 1 :]:
+        if not line.startswith("  "):
+            break
+        sentences.append(line[2:])
+    assert " ".join(sentences) == course.summary, printed.stdout
     course.save(tmp_path / "py")
     names = sorted(p.name for p in (tmp_path / "cli").iterdir())
     assert names == sorted(p.name for p in (tmp_path / "py").iterdir())
