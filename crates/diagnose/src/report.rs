@@ -131,119 +131,112 @@ pub fn verdict_text(d: &Diagnosis, patch: &Patch) -> String {
 /// what is minor, a tie, the dials to read, a partial fit, …), as the command line prints them
 /// one to a line.
 pub fn verdict_sentences(d: &Diagnosis, patch: &Patch) -> Vec<String> {
-    verdict_parts(d, patch).split(SENTENCE).map(str::to_string).collect()
-}
-
-/// Where [`verdict_parts`] starts a sentence.
-const SENTENCE: char = '\u{1f}';
-
-/// The verdict's text, each sentence after the first begun with [`SENTENCE`].
-fn verdict_parts(d: &Diagnosis, patch: &Patch) -> String {
-    let mut s = match d.verdict {
-        Verdict::Consistent => format!(
-            "Consistent: no effect of the catalogue matters (none improves BIC by {} or more and buys {} σ of the noise in held-out error); the patch explains the recordings to {} of full scale, at the noise of about {}.",
-            d.threshold,
-            d.minor_share,
-            pct(mean(&d.baseline.nrmse)),
-            pct(mean(&d.noise))
-        ),
-        Verdict::Unexplained => unexplained_text(d),
-        v => {
-            let names: Vec<String> = d.causes.iter().map(|f| finding_text(f, patch)).collect();
-            // A partial fit says so in its first words, before the findings it qualifies; so
-            // does a discrepancy that is the recording's alone (a slow transducer), the patch
-            // itself right.
-            let kind = match v {
-                Verdict::Ambiguous => "Ambiguous",
-                _ if d.measurement_only() => "Discrepancy in the measurement, not the patch",
-                _ => "Discrepancy",
-            };
-            format!(
-                "{kind}{}: {}.\u{1f}{} error falls from {} to {} of full scale (gain {:.0} %).",
-                if d.partial.is_some() { ", in part" } else { "" },
-                names.join("; and "),
-                if !d.validation.is_empty() {
-                    "Validation"
-                } else if d.held_out {
-                    "Held-out"
-                } else {
-                    "With one run nothing can be held out: the in-sample"
-                },
-                pct(mean(&d.baseline_holdout)),
-                pct(mean(&d.extended_holdout)),
-                100.0 * d.gain
-            )
-        }
-    };
-    if !d.minor.is_empty() && d.verdict != Verdict::Unexplained {
+    let mut out = headline(d, patch);
+    let explained = d.verdict != Verdict::Unexplained;
+    if !d.minor.is_empty() && explained {
         let m: Vec<String> = d.minor.iter().map(|f| finding_text(f, patch)).collect();
-        let _ = write!(
-            s,
-            "\u{1f}Minor (a small recalibration, buying under {} σ of the noise in held-out error): {}.",
+        out.push(format!(
+            "Minor (a small recalibration, buying under {} σ of the noise in held-out error): {}.",
             d.minor_share,
             m.join("; ")
-        );
+        ));
     }
-    if let (Some(first), false) = (d.causes.first(), d.ambiguous_with.is_empty()) {
-        let _ = write!(s, "\u{1f}The data fit {} as well as {}", d.ambiguous_with.join(", "), first.hypothesis.id);
-        match &d.experiment {
-            // A separation under the noise separates nothing: the explanations predict alike
-            // whatever was tried (two forms of one change, say).
-            Some(e) if e.separation_sigma < 1.0 => {
-                let _ = write!(
-                    s,
-                    "; no experiment tried tells them apart (the best, run `{}` again with {}, separates their predictions by {:.1} σ): on these inputs they are one change, and only a measurement of the parts can say which.",
-                    e.run, e.change, e.separation_sigma
-                );
-            }
-            Some(e) => {
-                let _ = write!(
-                    s,
-                    "; to tell them apart, record run `{}` again with {} (the two predictions then differ by {:.1} σ).",
-                    e.run, e.change, e.separation_sigma
-                );
-            }
-            None => s.push('.'),
-        }
-    }
+    out.extend(tie_text(d));
     let pots = d.suspect_pots();
     if !pots.is_empty() {
-        let _ = write!(s, "\u{1f}Dials to read on the machine: {}.", pots.join(", "));
+        out.push(format!("Dials to read on the machine: {}.", pots.join(", ")));
         for (id, dial, e) in d.disagreeing.iter().filter(|(id, _, _)| pots.contains(id)) {
-            let _ = write!(
-                s,
-                "\u{1f}{id}'s dial ({}) disagrees with its own expression ({}) and could explain the misfit alone: the first suspect among the pots that act alike.",
+            out.push(format!(
+                "{id}'s dial ({}) disagrees with its own expression ({}) and could explain the misfit alone: the first suspect among the pots that act alike.",
                 sig(*dial),
                 sig(*e)
-            );
+            ));
         }
     }
-    if let (Some(p), false) = (&d.partial, d.verdict == Verdict::Unexplained) {
-        let _ = write!(s, "\u{1f}The fit is partial: {p}.");
+    if let (Some(p), true) = (&d.partial, explained) {
+        out.push(format!("The fit is partial: {p}."));
     }
     if !d.implausible.is_empty() {
-        let _ = write!(
-            s,
-            "\u{1f}The rig's reading carries {}: more than a rig plausibly carries, which may be absorbing physics.",
+        out.push(format!(
+            "The rig's reading carries {}: more than a rig plausibly carries, which may be absorbing physics.",
             d.implausible.join("; ")
-        );
+        ));
     }
-    for b in d.at_bound.iter().filter(|_| d.verdict != Verdict::Unexplained) {
-        let _ = write!(
-            s,
-            "\u{1f}{b}: where that end is no physical limit, a wider range may fit better; where it is one, this form of the effect is what limits the fit."
-        );
+    for b in d.at_bound.iter().filter(|_| explained) {
+        out.push(format!(
+            "{b}: where that end is no physical limit, a wider range may fit better; where it is one, this form of the effect is what limits the fit."
+        ));
     }
     let coloured: Vec<&str> =
         d.noise_estimates.iter().filter(|(_, n)| n.source == NoiseSource::Coloured).map(|(c, _)| c.as_str()).collect();
     if !coloured.is_empty() {
-        let _ = write!(
-            s,
-            "\u{1f}The noise on {} is coloured: it is judged as the part of the residual the model's own signals do not predict, not as the white noise of the recording.",
+        out.push(format!(
+            "The noise on {} is coloured: it is judged as the part of the residual the model's own signals do not predict, not as the white noise of the recording.",
             coloured.join(", ")
-        );
+        ));
     }
-    s
+    out
+}
+
+/// The verdict's first sentences: what was found and, where something was, what it gains.
+fn headline(d: &Diagnosis, patch: &Patch) -> Vec<String> {
+    let v = match d.verdict {
+        Verdict::Consistent => {
+            return vec![format!(
+                "Consistent: no effect of the catalogue matters (none improves BIC by {} or more and buys {} σ of the noise in held-out error); the patch explains the recordings to {} of full scale, at the noise of about {}.",
+                d.threshold,
+                d.minor_share,
+                pct(mean(&d.baseline.nrmse)),
+                pct(mean(&d.noise))
+            )]
+        }
+        Verdict::Unexplained => return vec![unexplained_text(d)],
+        v => v,
+    };
+    let names: Vec<String> = d.causes.iter().map(|f| finding_text(f, patch)).collect();
+    // A partial fit says so in its first words, before the findings it qualifies; so does a
+    // discrepancy that is the recording's alone (a slow transducer), the patch itself right.
+    let kind = match v {
+        Verdict::Ambiguous => "Ambiguous",
+        _ if d.measurement_only() => "Discrepancy in the measurement, not the patch",
+        _ => "Discrepancy",
+    };
+    let judged = if !d.validation.is_empty() {
+        "Validation"
+    } else if d.held_out {
+        "Held-out"
+    } else {
+        "With one run nothing can be held out: the in-sample"
+    };
+    vec![
+        format!("{kind}{}: {}.", if d.partial.is_some() { ", in part" } else { "" }, names.join("; and ")),
+        format!(
+            "{judged} error falls from {} to {} of full scale (gain {:.0} %).",
+            pct(mean(&d.baseline_holdout)),
+            pct(mean(&d.extended_holdout)),
+            100.0 * d.gain
+        ),
+    ]
+}
+
+/// The tie, when explanations tie with the first effect, and the experiment that separates
+/// them.
+fn tie_text(d: &Diagnosis) -> Option<String> {
+    let first = d.causes.first().filter(|_| !d.ambiguous_with.is_empty())?;
+    let tie = format!("The data fit {} as well as {}", d.ambiguous_with.join(", "), first.hypothesis.id);
+    Some(match &d.experiment {
+        // A separation under the noise separates nothing: the explanations predict alike
+        // whatever was tried (two forms of one change, say).
+        Some(e) if e.separation_sigma < 1.0 => format!(
+            "{tie}; no experiment tried tells them apart (the best, run `{}` again with {}, separates their predictions by {:.1} σ): on these inputs they are one change, and only a measurement of the parts can say which.",
+            e.run, e.change, e.separation_sigma
+        ),
+        Some(e) => format!(
+            "{tie}; to tell them apart, record run `{}` again with {} (the two predictions then differ by {:.1} σ).",
+            e.run, e.change, e.separation_sigma
+        ),
+        None => format!("{tie}."),
+    })
 }
 
 /// The verdict when the catalogue does not explain the recordings: where the residual stands,
