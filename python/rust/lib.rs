@@ -352,18 +352,12 @@ fn diagnose(
             }
         };
         let p = load_patch(&patch_path, &mods, &sets)?;
-        // The default catalogue may be absent: the built-in lags and the pots are then the
-        // whole catalogue (as on the command line); one named must be there.
-        let beside = patch_path.parent().unwrap_or(Path::new(".")).join("hypotheses");
-        let catalogue_dir = catalogue.or_else(|| beside.exists().then_some(beside));
         let machine = build(&p, mode)?;
         problems.extend(set.problems(&machine, p.run.dt.unwrap_or(5e-4)));
         problems.into_result(())?;
         set.validate(&validate).map_err(bad)?;
-        let catalogue = match &catalogue_dir {
-            Some(dir) => Catalogue::load(dir)?,
-            None => Catalogue::default(),
-        };
+        // No catalogue beside the patch: the built-in lags and the pots (as on the command line).
+        let (catalogue, _) = Catalogue::for_patch(catalogue.as_deref(), &patch_path)?;
 
         let report_progress = |done: usize, total: usize, what: &str| {
             if let Some(cb) = &progress {

@@ -47,22 +47,6 @@ pub fn diagnose(a: &DiagnoseArgs) -> anyhow::Result<u8> {
         }
     };
     let patch = load_patch(&a.over.on(&patch_path))?;
-    // The default catalogue may be absent (a patch of one's own, no hypotheses yet): the
-    // built-in lags and the pots are then the whole catalogue, and the user is told so. One
-    // asked for by name must be there.
-    let catalogue_dir = match &a.catalogue {
-        Some(dir) => Some(dir.clone()),
-        None => {
-            let beside = patch_path.parent().unwrap_or(Path::new(".")).join("hypotheses");
-            if !beside.exists() {
-                errln!(
-                    "note: no catalogue at {} (and no --catalogue DIR): the built-in lags and the patch's pots are the only hypotheses",
-                    beside.display()
-                );
-            }
-            beside.exists().then_some(beside)
-        }
-    };
     outdir::check(&a.out, &report_files::owns, "a diagnosis report").map_err(bad_message)?;
     let machine = Machine::build(&patch, &BuildOptions { pots: pot_mode(a.over.pots), ..BuildOptions::default() })
         .map_err(bad)?;
@@ -70,10 +54,13 @@ pub fn diagnose(a: &DiagnoseArgs) -> anyhow::Result<u8> {
     problems.into_result(()).map_err(bad)?;
     set.segments(a.segments).map_err(bad_message)?;
     set.validate(&a.validate).map_err(bad_message)?;
-    let catalogue = match &catalogue_dir {
-        Some(dir) => Catalogue::load(dir).map_err(bad)?,
-        None => Catalogue::default(),
-    };
+    let (catalogue, missing) = Catalogue::for_patch(a.catalogue.as_deref(), &patch_path).map_err(bad)?;
+    if let Some(beside) = missing {
+        errln!(
+            "note: no catalogue at {} (and no --catalogue DIR): the built-in lags and the patch's pots are the only hypotheses",
+            beside.display()
+        );
+    }
 
     let progress = Progress::new();
     let report = |done: usize, total: usize, what: &str| progress.report(done, total, what);

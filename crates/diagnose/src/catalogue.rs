@@ -10,7 +10,7 @@
 //! particular system.
 
 use patchboard_patch::{Diagnostic, Diagnostics, Location, ModFile};
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 /// A free parameter of a hypothesis.
@@ -173,6 +173,20 @@ pub struct Catalogue {
 }
 
 impl Catalogue {
+    /// The catalogue `dir` names, which must be there; without one, `hypotheses/` beside
+    /// `patch`, or, where there is none, no hypothesis of its own (the built-in lags and the
+    /// patch's pots are then the whole catalogue) and the place looked in, to say so.
+    pub fn for_patch(dir: Option<&Path>, patch: &Path) -> Result<(Catalogue, Option<PathBuf>), Diagnostics> {
+        if let Some(dir) = dir {
+            return Ok((Catalogue::load(dir)?, None));
+        }
+        let beside = patch.parent().unwrap_or(Path::new(".")).join("hypotheses");
+        match beside.exists() {
+            true => Ok((Catalogue::load(&beside)?, None)),
+            false => Ok((Catalogue::default(), Some(beside))),
+        }
+    }
+
     /// Every `*.yaml` in `dir`, each a hypothesis mod; every malformed one is reported.
     pub fn load(dir: &Path) -> Result<Catalogue, Diagnostics> {
         let here = Location::file(dir);
